@@ -1,0 +1,136 @@
+//! The contract between the generic FMI 2.0 Co-Simulation layer and one model.
+//!
+//! A model (an FMU adapter in `pulsr-fmu-models`) implements [`Model`]: it declares its
+//! variable table (the single source of truth from which `modelDescription/NAME.xml` is
+//! generated and checked), and answers get/set by value reference and `do_step`. The layer
+//! owns everything FMI: the C ABI, the state machine, logging, panics, FMU state handles and
+//! their by-value serialisation. The same `Model` value can be driven in-process, without the
+//! C ABI, by the co-simulation master (that is how FMI overhead is measured).
+
+use serde::{de::DeserializeOwned, Serialize};
+use std::path::PathBuf;
+
+/// FMI 2.0 causality of a variable.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Causality {
+    Parameter,
+    CalculatedParameter,
+    Input,
+    Output,
+    Local,
+    Independent,
+}
+
+/// FMI 2.0 variability of a variable.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Variability {
+    Constant,
+    Fixed,
+    Tunable,
+    Discrete,
+    Continuous,
+}
+
+/// Type and start value of a variable. Enumerations are read and written as FMI integers
+/// (`fmi2GetInteger`/`fmi2SetInteger`); their items are listed in the modelDescription's
+/// TypeDefinitions under `type_name`, numbered from 1 in the order given.
+#[derive(Debug, Clone, PartialEq)]
+pub enum VarType {
+    Real {
+        start: Option<f64>,
+        /// SI unit string written to the XML (e.g. "m", "N", "rad/s"); `None` for dimensionless.
+        unit: Option<&'static str>,
+    },
+    Integer { start: Option<i32> },
+    Boolean { start: Option<bool> },
+    String { start: Option<String> },
+    Enumeration {
+        type_name: &'static str,
+        /// Item names, value = index + 1.
+        items: &'static [&'static str],
+        start: Option<i32>,
+    },
+}
+
+/// One scalar variable of an FMU.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Variable {
+    pub name: String,
+    pub value_reference: u32,
+    pub causality: Causality,
+    pub variability: Variability,
+    pub ty: VarType,
+    pub description: String,
+}
+
+/// Static facts about a model written to its modelDescription.xml.
+#[derive(Debug, Clone)]
+pub struct ModelInfo {
+    /// Also the FMU file stem, the .so name (without `lib`) and the export prefix-free identifier.
+    pub model_identifier: &'static str,
+    pub model_name: &'static str,
+    pub description: &'static str,
+    /// Default experiment step size (s) written to DefaultExperiment.
+    pub default_step: f64,
+    /// Default stop time (s) written to DefaultExperiment.
+    pub default_stop: f64,
+}
+
+/// What `fmi2Instantiate` gives a model.
+#[derive(Debug, Clone)]
+pub struct InstantiateContext {
+    pub instance_name: String,
+    /// Decoded filesystem path of the FMU's `resources/` directory, when the host gave one.
+    pub resources_dir: Option<PathBuf>,
+}
+
+/// Result type of every model call: the error text is logged by the layer and turned into
+/// `fmi2Error`.
+pub type ModelResult<T> = Result<T, String>;
+
+/// A co-simulation model behind the FMI layer.
+///
+/// Life cycle (the layer enforces the order): `instantiate` -> parameters and start values
+/// set -> `enter_initialization` -> inputs set -> `exit_initialization` -> repeated
+/// (set inputs, `do_step`, get outputs) -> drop. `Clone` is used for `fmi2GetFMUstate`;
+/// `Serialize`/`DeserializeOwned` for `fmi2SerializeFMUstate` (by value, no pointers).
+pub trait Model: Clone + Send + Serialize + DeserializeOwned + 'static {
+    /// Static description of the model.
+    fn info() -> ModelInfo;
+    /// The variable table; value references must be unique. Built once per process.
+    fn variables() -> &'static [Variable];
+    /// Create an instance with all variables at their start values.
+    fn instantiate(ctx: &InstantiateContext) -> ModelResult<Self>;
+
+    /// Called by `fmi2EnterInitializationMode`, after parameters were set.
+    fn enter_initialization(&mut self, _start_time: f64) -> ModelResult<()> {
+        Ok(())
+    }
+    /// Called by `fmi2ExitInitializationMode`: outputs must be valid afterwards.
+    fn exit_initialization(&mut self) -> ModelResult<()> {
+        Ok(())
+    }
+    /// Advance from `t` by `h` (s), with inputs held as last set.
+    fn do_step(&mut self, t: f64, h: f64) -> ModelResult<()>;
+
+    fn get_real(&self, vr: u32) -> ModelResult<f64>;
+    fn set_real(&mut self, vr: u32, value: f64) -> ModelResult<()>;
+    fn get_integer(&self, vr: u32) -> ModelResult<i32> {
+        Err(format!("no Integer variable with value reference {vr}"))
+    }
+    fn set_integer(&mut self, vr: u32, _value: i32) -> ModelResult<()> {
+        Err(format!("no Integer variable with value reference {vr}"))
+    }
+    fn get_boolean(&self, vr: u32) -> ModelResult<bool> {
+        Err(format!("no Boolean variable with value reference {vr}"))
+    }
+    fn set_boolean(&mut self, vr: u32, _value: bool) -> ModelResult<()> {
+        Err(format!("no Boolean variable with value reference {vr}"))
+    }
+    fn get_string(&self, vr: u32) -> ModelResult<String> {
+        Err(format!("no String variable with value reference {vr}"))
+    }
+    fn set_string(&mut self, vr: u32, _value: &str) -> ModelResult<()> {
+        Err(format!("no String variable with value reference {vr}"))
+    }
+}

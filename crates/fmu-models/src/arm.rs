@@ -1,0 +1,1 @@
+//! The arm FMU adapter (to be written).

@@ -1,0 +1,1 @@
+//! The pulsr FMU adapter (to be written).

@@ -1,0 +1,1 @@
+//! The trajectory FMU adapter (to be written).

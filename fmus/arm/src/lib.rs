@@ -1,0 +1,1 @@
+//! arm FMU: the C ABI over pulsr_fmu_models::arm

@@ -1,0 +1,1 @@
+//! pulsr FMU: the C ABI over pulsr_fmu_models::pulsr

@@ -1,0 +1,1 @@
+//! trajectory FMU: the C ABI over pulsr_fmu_models::trajectory
