@@ -1,1 +1,22 @@
-//! placeholder crate root; see the crate's issue
+//! Control laws for the PULSR parallelogram robot, behind one [`Controller`] trait.
+//!
+//! A controller sees only what a real controller sees ([`ControllerInput`]: encoder angles,
+//! estimated joint velocities, the force-sensor reading at B, the reference target and time)
+//! and returns two motor torque commands and an FES level ([`ControllerOutput`]). It may hold
+//! its own model of the robot ([`robot_model::RobotModel`]: geometry and lumped rigid-body
+//! parameters), as a real model-based controller does; that model can differ from the plant.
+//!
+//! The kinematics and the lumped dynamics of the parallelogram live here (not in
+//! `pulsr-robot`) because the robot crate depends on this one: the plant uses the same
+//! formulas with its true parameters, a controller uses them with its believed parameters.
+//!
+//! Frames and units: SI; table frame with origin at robot axis A, x to the subject's right,
+//! y away from the subject; joint angles measured from +x, counter-clockwise positive.
+pub mod controller;
+pub mod impedance;
+pub mod rng;
+pub mod robot_model;
+
+pub use controller::{Controller, ControllerInput, ControllerOutput, Reference};
+pub use impedance::{ImpedanceController, ImpedanceGains, ImpedanceMode};
+pub use robot_model::{Geometry, KinematicsError, LumpedDynamics, RobotModel};

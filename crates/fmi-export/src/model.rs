@@ -112,6 +112,10 @@ pub trait Model: Clone + Send + Serialize + DeserializeOwned + 'static {
     }
     /// Advance from `t` by `h` (s), with inputs held as last set.
     fn do_step(&mut self, t: f64, h: f64) -> ModelResult<()>;
+    /// Called by `fmi2Terminate` (after the last step); nothing to do by default.
+    fn terminate(&mut self) -> ModelResult<()> {
+        Ok(())
+    }
 
     fn get_real(&self, vr: u32) -> ModelResult<f64>;
     fn set_real(&mut self, vr: u32, value: f64) -> ModelResult<()>;

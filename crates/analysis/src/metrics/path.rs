@@ -1,0 +1,334 @@
+//! Distance from a point to a reference path given as a polyline.
+//!
+//! The path is a fine sampling of the planned trajectory (table frame, m). Distances are
+//! exact point-to-segment distances to that polyline. A uniform grid over the segments makes
+//! a query cost a few cells instead of all segments, and a ring search over the grid with a
+//! conservative stopping bound keeps the answer exact (equal to brute force), whatever the
+//! distance of the point from the path.
+
+use crate::error::{AnalysisError, Result};
+
+/// A reference path: vertices in order (m, table frame); if `closed`, the last vertex joins
+/// the first.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Polyline {
+    vertices: Vec<[f64; 2]>,
+    closed: bool,
+}
+
+impl Polyline {
+    /// Builds a polyline. Needs at least two vertices, all finite. A closed polyline whose last
+    /// vertex repeats the first is accepted (the zero-length closing segment is harmless).
+    pub fn new(vertices: Vec<[f64; 2]>, closed: bool) -> Result<Self> {
+        if vertices.len() < 2 {
+            return Err(AnalysisError::TooFewSamples {
+                input: "path vertices".into(),
+                needed: 2,
+                got: vertices.len(),
+            });
+        }
+        if let Some(index) = vertices
+            .iter()
+            .position(|v| !(v[0].is_finite() && v[1].is_finite()))
+        {
+            return Err(AnalysisError::NonFinite {
+                input: "path vertices".into(),
+                index,
+            });
+        }
+        Ok(Self { vertices, closed })
+    }
+
+    /// Samples a parametric curve `f(s)` at `n` values of `s`: for a closed curve
+    /// `s = i / n` (i = 0..n, the end point is the start point and is not repeated), for an
+    /// open curve `s = i / (n - 1)` (both ends included).
+    pub fn from_fn(n: usize, closed: bool, f: impl Fn(f64) -> [f64; 2]) -> Result<Self> {
+        if n < 2 {
+            return Err(AnalysisError::InvalidParameter {
+                name: "n".into(),
+                expected: "at least 2 vertices".into(),
+                got: n.to_string(),
+            });
+        }
+        let denom = if closed { n as f64 } else { (n - 1) as f64 };
+        Self::new((0..n).map(|i| f(i as f64 / denom)).collect(), closed)
+    }
+
+    /// The vertices (m).
+    pub fn vertices(&self) -> &[[f64; 2]] {
+        &self.vertices
+    }
+
+    /// Whether the last vertex joins the first.
+    pub fn is_closed(&self) -> bool {
+        self.closed
+    }
+
+    /// Number of segments: `n` when closed, `n - 1` when open.
+    pub fn segment_count(&self) -> usize {
+        if self.closed {
+            self.vertices.len()
+        } else {
+            self.vertices.len() - 1
+        }
+    }
+
+    /// Segment `i` as its two end points.
+    pub fn segment(&self, i: usize) -> ([f64; 2], [f64; 2]) {
+        let a = self.vertices[i];
+        let b = self.vertices[(i + 1) % self.vertices.len()];
+        (a, b)
+    }
+
+    /// Total length (m).
+    pub fn length(&self) -> f64 {
+        (0..self.segment_count())
+            .map(|i| {
+                let (a, b) = self.segment(i);
+                (b[0] - a[0]).hypot(b[1] - a[1])
+            })
+            .sum()
+    }
+
+    /// Nearest point by checking every segment; O(segments). The reference for
+    /// [`PathIndex::nearest`], and fine for a few queries.
+    pub fn nearest_brute_force(&self, p: [f64; 2]) -> Nearest {
+        let mut best = Nearest {
+            distance: f64::INFINITY,
+            point: self.vertices[0],
+            segment: 0,
+            t: 0.0,
+        };
+        for i in 0..self.segment_count() {
+            let (a, b) = self.segment(i);
+            let (d2, t, q) = point_segment(p, a, b);
+            if d2 < best.distance {
+                best = Nearest {
+                    distance: d2,
+                    point: q,
+                    segment: i,
+                    t,
+                };
+            }
+        }
+        best.distance = best.distance.sqrt();
+        best
+    }
+}
+
+/// The nearest point of a path to a query point.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Nearest {
+    /// Euclidean distance from the query point (m).
+    pub distance: f64,
+    /// The nearest point on the path (m).
+    pub point: [f64; 2],
+    /// Index of the segment it lies on.
+    pub segment: usize,
+    /// Position along that segment, 0 at its start vertex, 1 at its end.
+    pub t: f64,
+}
+
+/// Squared distance from `p` to segment `ab`, the parameter `t` in [0, 1] of the nearest
+/// point and the point itself.
+#[inline]
+fn point_segment(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> (f64, f64, [f64; 2]) {
+    let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+    let len2 = dx * dx + dy * dy;
+    let t = if len2 > 0.0 {
+        (((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / len2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    let q = [a[0] + t * dx, a[1] + t * dy];
+    let (ex, ey) = (p[0] - q[0], p[1] - q[1]);
+    (ex * ex + ey * ey, t, q)
+}
+
+/// A polyline with a uniform grid over its segments, for fast exact nearest-point queries.
+///
+/// Every segment is listed in each cell its bounding box overlaps. A query visits square
+/// rings of cells around the query's cell; after ring `r` every unvisited cell lies at least
+/// the distance from the point to the border of the visited block away, so the search stops
+/// as soon as the best distance found is within that bound: the result equals brute force.
+#[derive(Debug, Clone)]
+pub struct PathIndex {
+    path: Polyline,
+    origin: [f64; 2],
+    cell: f64,
+    nx: usize,
+    ny: usize,
+    /// `cell_start[c]..cell_start[c + 1]` indexes `cell_segments` for cell `c = iy * nx + ix`.
+    cell_start: Vec<u32>,
+    cell_segments: Vec<u32>,
+}
+
+impl PathIndex {
+    /// Builds the grid. Cell size: the side of a square holding about one segment's share of
+    /// the bounding box, but no smaller than the mean segment length (so a segment spans few
+    /// cells); a degenerate (point-like) path gets one cell.
+    pub fn new(path: Polyline) -> Self {
+        let nseg = path.segment_count();
+        let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+        for v in path.vertices() {
+            for k in 0..2 {
+                lo[k] = lo[k].min(v[k]);
+                hi[k] = hi[k].max(v[k]);
+            }
+        }
+        let (w, h) = (hi[0] - lo[0], hi[1] - lo[1]);
+        let mean_seg = path.length() / nseg as f64;
+        // Area-based size uses the larger side squared for thin (line-like) paths, where the
+        // bounding box area is near zero.
+        let area = (w * h).max(w.max(h).powi(2) / nseg as f64);
+        let mut cell = (area / nseg as f64).sqrt().max(mean_seg);
+        if !(cell.is_finite() && cell > 0.0) {
+            cell = 1.0;
+        }
+        let nx = ((w / cell).floor() as usize + 1).max(1);
+        let ny = ((h / cell).floor() as usize + 1).max(1);
+        let ncell = nx * ny;
+        let cell_range = |a: [f64; 2], b: [f64; 2]| {
+            let ix0 = (((a[0].min(b[0]) - lo[0]) / cell).floor() as usize).min(nx - 1);
+            let ix1 = (((a[0].max(b[0]) - lo[0]) / cell).floor() as usize).min(nx - 1);
+            let iy0 = (((a[1].min(b[1]) - lo[1]) / cell).floor() as usize).min(ny - 1);
+            let iy1 = (((a[1].max(b[1]) - lo[1]) / cell).floor() as usize).min(ny - 1);
+            (ix0, ix1, iy0, iy1)
+        };
+        // Two passes (count, then fill) give a compact CSR layout.
+        let mut counts = vec![0u32; ncell + 1];
+        for i in 0..nseg {
+            let (a, b) = path.segment(i);
+            let (ix0, ix1, iy0, iy1) = cell_range(a, b);
+            for iy in iy0..=iy1 {
+                for ix in ix0..=ix1 {
+                    counts[iy * nx + ix + 1] += 1;
+                }
+            }
+        }
+        for c in 0..ncell {
+            counts[c + 1] += counts[c];
+        }
+        let mut fill = counts.clone();
+        let mut cell_segments = vec![0u32; counts[ncell] as usize];
+        for i in 0..nseg {
+            let (a, b) = path.segment(i);
+            let (ix0, ix1, iy0, iy1) = cell_range(a, b);
+            for iy in iy0..=iy1 {
+                for ix in ix0..=ix1 {
+                    let c = iy * nx + ix;
+                    cell_segments[fill[c] as usize] = i as u32;
+                    fill[c] += 1;
+                }
+            }
+        }
+        Self {
+            path,
+            origin: lo,
+            cell,
+            nx,
+            ny,
+            cell_start: counts,
+            cell_segments,
+        }
+    }
+
+    /// The indexed polyline.
+    pub fn path(&self) -> &Polyline {
+        &self.path
+    }
+
+    /// Grid cell side (m).
+    pub fn cell_size(&self) -> f64 {
+        self.cell
+    }
+
+    /// Nearest point of the path to `p` (m, table frame). Exact: equals
+    /// [`Polyline::nearest_brute_force`] up to ties.
+    pub fn nearest(&self, p: [f64; 2]) -> Nearest {
+        // Cell coordinates of p, possibly outside the grid.
+        let fx = (p[0] - self.origin[0]) / self.cell;
+        let fy = (p[1] - self.origin[1]) / self.cell;
+        let cx = fx.floor();
+        let cy = fy.floor();
+        let (nx, ny) = (self.nx as i64, self.ny as i64);
+        // Clamp the start cell into the grid (p far outside starts at the border).
+        let ix = (cx as i64).clamp(0, nx - 1);
+        let iy = (cy as i64).clamp(0, ny - 1);
+        let mut best_d2 = f64::INFINITY;
+        let mut best = Nearest {
+            distance: f64::INFINITY,
+            point: self.path.vertices()[0],
+            segment: 0,
+            t: 0.0,
+        };
+        let max_ring = (ix.max(nx - 1 - ix)).max(iy.max(ny - 1 - iy));
+        for r in 0..=max_ring {
+            let (x0, x1, y0, y1) = (ix - r, ix + r, iy - r, iy + r);
+            for cyy in y0.max(0)..=y1.min(ny - 1) {
+                let row = cyy * nx;
+                if cyy == y0 || cyy == y1 {
+                    for cxx in x0.max(0)..=x1.min(nx - 1) {
+                        self.scan_cell((row + cxx) as usize, p, &mut best_d2, &mut best);
+                    }
+                } else {
+                    // Inside rows only the two border cells belong to ring r.
+                    if x0 >= 0 {
+                        self.scan_cell((row + x0) as usize, p, &mut best_d2, &mut best);
+                    }
+                    if x1 < nx {
+                        self.scan_cell((row + x1) as usize, p, &mut best_d2, &mut best);
+                    }
+                }
+            }
+            // Distance from p to the border of the visited block [x0, x1+1] x [y0, y1+1]
+            // (in cells); unvisited cells lie outside it. Where the block reaches the grid
+            // border nothing lies beyond, so that side does not bound.
+            let mut bound = f64::INFINITY;
+            if x0 > 0 {
+                bound = bound.min(fx - x0 as f64);
+            }
+            if x1 < nx - 1 {
+                bound = bound.min((x1 + 1) as f64 - fx);
+            }
+            if y0 > 0 {
+                bound = bound.min(fy - y0 as f64);
+            }
+            if y1 < ny - 1 {
+                bound = bound.min((y1 + 1) as f64 - fy);
+            }
+            if bound == f64::INFINITY {
+                break;
+            }
+            let bound_m = bound.max(0.0) * self.cell;
+            if best_d2 <= bound_m * bound_m {
+                break;
+            }
+        }
+        best.distance = best_d2.sqrt();
+        best
+    }
+
+    /// Distance from `p` to the path (m).
+    pub fn distance(&self, p: [f64; 2]) -> f64 {
+        self.nearest(p).distance
+    }
+
+    #[inline]
+    fn scan_cell(&self, c: usize, p: [f64; 2], best_d2: &mut f64, best: &mut Nearest) {
+        let (s, e) = (self.cell_start[c] as usize, self.cell_start[c + 1] as usize);
+        for &seg in &self.cell_segments[s..e] {
+            let (a, b) = self.path.segment(seg as usize);
+            let (d2, t, q) = point_segment(p, a, b);
+            if d2 < *best_d2 {
+                *best_d2 = d2;
+                *best = Nearest {
+                    distance: 0.0,
+                    point: q,
+                    segment: seg as usize,
+                    t,
+                };
+            }
+        }
+    }
+}

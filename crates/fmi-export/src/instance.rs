@@ -1,0 +1,349 @@
+//! One FMU instance behind an `fmi2Component` pointer: the model, its lifecycle phase, the
+//! host's callbacks and the per-instance lookup of value references. Nothing is global: every
+//! instance owns all it uses, so instances in different threads are independent.
+
+use crate::ffi::*;
+use crate::model::{Causality, InstantiateContext, Model, VarType, Variability, Variable};
+use crate::state::Phase;
+use std::any::TypeId;
+use std::ffi::{c_int, CStr, CString};
+
+/// Tag at the start of every instance, checked before a component pointer is used.
+pub(crate) const INSTANCE_MAGIC: u64 = 0x5055_4c53_5246_4d49; // "PULSRFMI"
+
+/// Log category indices (bit positions), matching [`crate::xml::LOG_CATEGORIES`].
+pub(crate) const CAT_ERROR: u32 = 0;
+pub(crate) const CAT_WARNING: u32 = 1;
+pub(crate) const CAT_CALLS: u32 = 2;
+const CATEGORY_NAMES: [&CStr; 3] = [c"logStatusError", c"logStatusWarning", c"logCalls"];
+
+/// The base type of a variable as seen by the get/set functions.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Kind {
+    Real,
+    Integer,
+    Boolean,
+    String,
+    /// Read and written through the Integer functions; holds the number of items.
+    Enumeration(i32),
+}
+
+impl Kind {
+    fn of(t: &VarType) -> Kind {
+        match t {
+            VarType::Real { .. } => Kind::Real,
+            VarType::Integer { .. } => Kind::Integer,
+            VarType::Boolean { .. } => Kind::Boolean,
+            VarType::String { .. } => Kind::String,
+            VarType::Enumeration { items, .. } => Kind::Enumeration(items.len() as i32),
+        }
+    }
+    fn api_name(self) -> &'static str {
+        match self {
+            Kind::Real => "Real",
+            Kind::Integer | Kind::Enumeration(_) => "Integer",
+            Kind::Boolean => "Boolean",
+            Kind::String => "String",
+        }
+    }
+    fn type_name(self) -> &'static str {
+        match self {
+            Kind::Enumeration(_) => "Enumeration",
+            k => k.api_name(),
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct VarMeta {
+    pub kind: Kind,
+    pub causality: Causality,
+    pub variability: Variability,
+    pub index: u32,
+}
+
+/// Value reference -> variable metadata. Dense table when the references are small (the
+/// usual case), sorted list with binary search otherwise.
+pub(crate) struct VarLookup {
+    meta: Vec<VarMeta>,
+    dense: Vec<u32>, // vr -> index + 1, 0 = none
+    sorted: Vec<(u32, u32)>,
+}
+
+impl VarLookup {
+    pub fn new(vars: &[Variable]) -> VarLookup {
+        let meta: Vec<VarMeta> = vars
+            .iter()
+            .enumerate()
+            .map(|(i, v)| VarMeta {
+                kind: Kind::of(&v.ty),
+                causality: v.causality,
+                variability: v.variability,
+                index: i as u32,
+            })
+            .collect();
+        let max = vars.iter().map(|v| v.value_reference).max().unwrap_or(0);
+        let mut dense = Vec::new();
+        let mut sorted = Vec::new();
+        if max < 65536 {
+            dense = vec![0; max as usize + 1];
+            for (i, v) in vars.iter().enumerate() {
+                dense[v.value_reference as usize] = i as u32 + 1;
+            }
+        } else {
+            sorted = vars
+                .iter()
+                .enumerate()
+                .map(|(i, v)| (v.value_reference, i as u32))
+                .collect();
+            sorted.sort_unstable();
+        }
+        VarLookup { meta, dense, sorted }
+    }
+
+    #[inline]
+    pub fn get(&self, vr: u32) -> Option<&VarMeta> {
+        if !self.dense.is_empty() {
+            match self.dense.get(vr as usize) {
+                Some(&i) if i > 0 => Some(&self.meta[i as usize - 1]),
+                _ => None,
+            }
+        } else {
+            self.sorted
+                .binary_search_by_key(&vr, |e| e.0)
+                .ok()
+                .map(|k| &self.meta[self.sorted[k].1 as usize])
+        }
+    }
+}
+
+/// Snapshot of everything an FMU state restores (model and lifecycle).
+#[derive(Clone)]
+pub(crate) struct Saved<M> {
+    pub phase: Phase,
+    pub time: f64,
+    pub start_time: f64,
+    pub stop_time: Option<f64>,
+    pub model: M,
+}
+
+pub(crate) struct Instance<M: Model> {
+    magic: u64,
+    type_id: TypeId,
+    pub name: CString,
+    pub ctx: InstantiateContext,
+    pub guid: &'static str,
+    logger: fmi2CallbackLogger,
+    env: fmi2ComponentEnvironment,
+    pub logging_on: bool,
+    /// Enabled categories (bit per category) while `logging_on`.
+    pub categories: u32,
+    pub phase: Phase,
+    pub time: f64,
+    pub start_time: f64,
+    pub stop_time: Option<f64>,
+    pub model: M,
+    pub lookup: VarLookup,
+    /// Backing store of the strings handed out by the last `fmi2GetString`.
+    pub strings: Vec<CString>,
+}
+
+impl<M: Model> Instance<M> {
+    #[allow(clippy::too_many_arguments)]
+    pub fn new(
+        name: CString,
+        ctx: InstantiateContext,
+        guid: &'static str,
+        logger: fmi2CallbackLogger,
+        env: fmi2ComponentEnvironment,
+        logging_on: bool,
+        model: M,
+    ) -> Self {
+        Instance {
+            magic: INSTANCE_MAGIC,
+            type_id: TypeId::of::<M>(),
+            name,
+            ctx,
+            guid,
+            logger,
+            env,
+            logging_on,
+            categories: u32::MAX,
+            phase: Phase::Instantiated,
+            time: 0.0,
+            start_time: 0.0,
+            stop_time: None,
+            model,
+            lookup: VarLookup::new(M::variables()),
+            strings: Vec::new(),
+        }
+    }
+
+    /// Reinterpret a component pointer. `None` for NULL or for a pointer that is not an
+    /// instance of this model type (wrong magic or type).
+    ///
+    /// # Safety
+    /// `c` must be NULL or point to readable memory of at least an `Instance<M>`'s size that
+    /// was returned by `instantiate::<M>` and not freed.
+    pub unsafe fn from_ptr<'a>(c: fmi2Component) -> Option<&'a mut Instance<M>> {
+        if c.is_null() || (c as usize) % std::mem::align_of::<Instance<M>>() != 0 {
+            return None;
+        }
+        let inst = unsafe { &mut *(c as *mut Instance<M>) };
+        (inst.magic == INSTANCE_MAGIC && inst.type_id == TypeId::of::<M>()).then_some(inst)
+    }
+
+    pub fn invalidate(&mut self) {
+        self.magic = 0;
+    }
+
+    pub fn saved(&self) -> Saved<M> {
+        Saved {
+            phase: self.phase,
+            time: self.time,
+            start_time: self.start_time,
+            stop_time: self.stop_time,
+            model: self.model.clone(),
+        }
+    }
+
+    pub fn restore(&mut self, s: &Saved<M>) {
+        self.phase = s.phase;
+        self.time = s.time;
+        self.start_time = s.start_time;
+        self.stop_time = s.stop_time;
+        self.model.clone_from(&s.model);
+    }
+
+    fn enabled(&self, status: fmi2Status, category: u32) -> bool {
+        status >= fmi2Status::fmi2Error
+            || (self.logging_on && self.categories & (1 << category) != 0)
+    }
+
+    /// Whether a `logCalls` message would be delivered (check before formatting one).
+    #[inline]
+    pub fn tracing(&self) -> bool {
+        self.logging_on && self.categories & (1 << CAT_CALLS) != 0 && self.logger.is_some()
+    }
+
+    pub fn log(&self, status: fmi2Status, category: u32, msg: &str) {
+        if self.enabled(status, category) {
+            emit(
+                self.logger,
+                self.env,
+                &self.name,
+                status,
+                CATEGORY_NAMES[category as usize],
+                msg,
+            );
+        }
+    }
+
+    pub fn error(&self, msg: &str) -> fmi2Status {
+        self.log(fmi2Status::fmi2Error, CAT_ERROR, msg);
+        fmi2Status::fmi2Error
+    }
+
+    pub fn warning(&self, msg: &str) {
+        self.log(fmi2Status::fmi2Warning, CAT_WARNING, msg);
+    }
+
+    /// Check that `fname` may be called now; log and refuse otherwise.
+    #[inline]
+    pub fn allowed(&self, fname: &str, mask: u16) -> bool {
+        if mask & self.phase.bit() != 0 {
+            return true;
+        }
+        self.error(&format!(
+            "{fname}: illegal call in state {} (allowed in: {})",
+            self.phase.name(),
+            Phase::names_in(mask)
+        ));
+        false
+    }
+
+    /// Metadata of `vr` for reading through the `api` functions ("Real", "Integer", ...).
+    #[inline]
+    pub fn readable(&self, fname: &str, vr: u32, api: Kind) -> Result<VarMeta, String> {
+        let m = *self.lookup.get(vr).ok_or_else(|| format!("{fname}: unknown value reference {vr}"))?;
+        if m.kind.api_name() != api.api_name() {
+            return Err(format!(
+                "{fname}: value reference {vr} ('{}') is a {} variable, not a {}",
+                M::variables()[m.index as usize].name,
+                m.kind.type_name(),
+                api.api_name()
+            ));
+        }
+        Ok(m)
+    }
+
+    /// Metadata of `vr` for writing now: right type, and a causality/variability that may be
+    /// set in the current phase (parameters and inputs before initialisation ends; inputs and
+    /// tunable parameters afterwards; never outputs, locals, calculated parameters, constants).
+    #[inline]
+    pub fn writable(&self, fname: &str, vr: u32, api: Kind) -> Result<VarMeta, String> {
+        let m = self.readable(fname, vr, api)?;
+        let name = || M::variables()[m.index as usize].name.as_str();
+        if m.variability == Variability::Constant {
+            return Err(format!("{fname}: '{}' (vr {vr}) is a constant", name()));
+        }
+        match m.causality {
+            Causality::Input => Ok(m),
+            Causality::Parameter => {
+                if self.phase == Phase::StepComplete && m.variability != Variability::Tunable {
+                    Err(format!(
+                        "{fname}: '{}' (vr {vr}) is a fixed parameter; it can only be set before fmi2ExitInitializationMode",
+                        name()
+                    ))
+                } else {
+                    Ok(m)
+                }
+            }
+            c => Err(format!(
+                "{fname}: '{}' (vr {vr}) has causality {c:?} and cannot be set",
+                name()
+            )),
+        }
+    }
+}
+
+/// Send one message to the host's logger as `logger(env, name, status, category, "%s", msg)`.
+pub(crate) fn emit(
+    logger: fmi2CallbackLogger,
+    env: fmi2ComponentEnvironment,
+    name: &CStr,
+    status: fmi2Status,
+    category: &CStr,
+    msg: &str,
+) {
+    let Some(f) = logger else { return };
+    let text = CString::new(msg.replace('\0', "\\0")).unwrap_or_default();
+    // SAFETY: the host promised a valid logger; every pointer passed is a live C string and
+    // the format "%s" consumes exactly the one argument given.
+    unsafe {
+        f(
+            env,
+            name.as_ptr(),
+            status as c_int,
+            category.as_ptr(),
+            c"%s".as_ptr(),
+            text.as_ptr(),
+        )
+    }
+}
+
+/// Index of a log category name.
+pub(crate) fn category_index(name: &str) -> Option<u32> {
+    CATEGORY_NAMES
+        .iter()
+        .position(|c| c.to_str() == Ok(name))
+        .map(|i| i as u32)
+}
+
+pub(crate) fn category_names() -> String {
+    CATEGORY_NAMES
+        .iter()
+        .map(|c| c.to_string_lossy().into_owned())
+        .collect::<Vec<_>>()
+        .join(", ")
+}

@@ -1,0 +1,135 @@
+//! Recorded trajectories: a preallocated row-major buffer (time first) and CSV output.
+
+use crate::error::{MasterError, Result};
+use std::io::Write;
+use std::path::Path;
+
+/// Recorded values: one row per recorded communication point, `time` then each variable.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Recording {
+    names: Vec<String>,
+    data: Vec<f64>,
+}
+
+impl Recording {
+    /// An empty recording of `names` with room for `rows` rows (allocated now).
+    pub fn with_capacity(names: Vec<String>, rows: usize) -> Self {
+        let width = names.len() + 1;
+        Recording {
+            names,
+            data: Vec::with_capacity(rows * width),
+        }
+    }
+
+    /// Column names without the time column ("instance.variable").
+    pub fn names(&self) -> &[String] {
+        &self.names
+    }
+
+    fn width(&self) -> usize {
+        self.names.len() + 1
+    }
+
+    /// Number of rows.
+    pub fn len(&self) -> usize {
+        self.data.len() / self.width()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.data.is_empty()
+    }
+
+    /// Row `i`: time then the values.
+    pub fn row(&self, i: usize) -> &[f64] {
+        let w = self.width();
+        &self.data[i * w..(i + 1) * w]
+    }
+
+    /// The times (s).
+    pub fn times(&self) -> impl Iterator<Item = f64> + '_ {
+        self.data.chunks_exact(self.width()).map(|r| r[0])
+    }
+
+    /// The values of `name` ("instance.variable"), or None when not recorded.
+    pub fn column(&self, name: &str) -> Option<Vec<f64>> {
+        let j = self.names.iter().position(|n| n == name)? + 1;
+        Some(self.data.chunks_exact(self.width()).map(|r| r[j]).collect())
+    }
+
+    /// Appends a row; does not allocate while within the capacity given at creation.
+    #[inline]
+    pub(crate) fn push_row(&mut self, t: f64, values: impl Iterator<Item = f64>) {
+        self.data.push(t);
+        self.data.extend(values);
+        debug_assert_eq!(self.data.len() % self.width(), 0);
+    }
+
+    /// Writes CSV: a header `time,<names>` then one line per row; numbers in the shortest
+    /// form that reads back to the same f64.
+    pub fn write_csv_to(&self, mut w: impl Write) -> std::io::Result<()> {
+        write!(w, "time")?;
+        for n in &self.names {
+            write!(w, ",{n}")?;
+        }
+        writeln!(w)?;
+        for row in self.data.chunks_exact(self.width()) {
+            for (j, v) in row.iter().enumerate() {
+                if j > 0 {
+                    w.write_all(b",")?;
+                }
+                write_number(&mut w, *v)?;
+            }
+            writeln!(w)?;
+        }
+        Ok(())
+    }
+
+    /// Writes CSV to `path`.
+    pub fn write_csv(&self, path: impl AsRef<Path>) -> Result<()> {
+        let path = path.as_ref();
+        let io = |source| MasterError::Io {
+            path: path.to_path_buf(),
+            source,
+        };
+        let f = std::fs::File::create(path).map_err(io)?;
+        let mut w = std::io::BufWriter::new(f);
+        self.write_csv_to(&mut w).map_err(io)?;
+        w.flush().map_err(io)
+    }
+}
+
+/// Shortest round-trip decimal; exponent form for very small or large magnitudes.
+fn write_number(w: &mut impl Write, v: f64) -> std::io::Result<()> {
+    let a = v.abs();
+    if v != 0.0 && v.is_finite() && !(1e-5..1e16).contains(&a) {
+        write!(w, "{v:e}")
+    } else {
+        write!(w, "{v}")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn csv_round_trips_numbers() {
+        let mut r = Recording::with_capacity(vec!["a.x".into(), "b.y".into()], 2);
+        let cap = r.data.capacity();
+        r.push_row(0.0, [1.0 / 3.0, -2.5e-9].into_iter());
+        r.push_row(0.001, [1e20, 0.1 + 0.2].into_iter());
+        assert_eq!(r.data.capacity(), cap, "pushing within capacity reallocated");
+        let mut out = Vec::new();
+        r.write_csv_to(&mut out).unwrap();
+        let text = String::from_utf8(out).unwrap();
+        let mut lines = text.lines();
+        assert_eq!(lines.next(), Some("time,a.x,b.y"));
+        let parsed: Vec<Vec<f64>> = lines
+            .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+            .collect();
+        assert_eq!(parsed[0], r.row(0));
+        assert_eq!(parsed[1], r.row(1));
+        assert_eq!(r.column("b.y"), Some(vec![-2.5e-9, 0.1 + 0.2]));
+        assert_eq!(r.times().collect::<Vec<_>>(), vec![0.0, 0.001]);
+    }
+}

@@ -1,0 +1,56 @@
+//! The reachable workspace and the placement of the subject relative to the robot.
+//!
+//! Placement (our choice; the paper's Fig. 5 shows the forearm strapped along the robot's
+//! distal link with the base beside the subject): axis A stands beside the subject, 0.35 m
+//! to the right of the right shoulder and 0.05 m behind it, so the shoulder is at
+//! (-0.35, 0.05) m in the table frame and the paper's ellipse (centre 0.40 m in front of
+//! the shoulder, semi-major axis 0.11 m along y, eccentricity 0.94) is centred at
+//! (-0.35, 0.45) m, |AB| 0.49..0.66 m: there theta2 - theta1 stays within about 92..126 deg
+//! for both paper geometries, far from the folded singularities, and the elbow C of the
+//! robot lies on the side away from the subject.
+
+use pulsr_controllers::Geometry;
+
+/// Suggested shoulder position of a right-arm subject (m, table frame).
+pub const SHOULDER: [f64; 2] = [-0.35, 0.05];
+/// Suggested centre of the paper's ellipse: 0.40 m in front of the shoulder (m).
+pub const ELLIPSE_CENTRE: [f64; 2] = [-0.35, 0.45];
+
+/// Range of |AB| (m) and of theta2 - theta1 (rad) met on a closed path given by `points`;
+/// `Err` names the first point out of the workspace.
+pub fn path_margins(g: &Geometry, points: impl IntoIterator<Item = [f64; 2]>) -> Result<([f64; 2], [f64; 2]), String> {
+    let mut r = [f64::INFINITY, 0.0];
+    let mut phi = [f64::INFINITY, 0.0];
+    for p in points {
+        let q = g.inverse(p).map_err(|e| format!("point ({:.3}, {:.3}): {e}", p[0], p[1]))?;
+        let rr = (p[0] * p[0] + p[1] * p[1]).sqrt();
+        r = [r[0].min(rr), r[1].max(rr)];
+        let f = q[1] - q[0];
+        phi = [phi[0].min(f), phi[1].max(f)];
+    }
+    Ok((r, phi))
+}
+
+/// Points of an axis-aligned ellipse (semi-axes `a` along x, `b` along y).
+pub fn ellipse_points(centre: [f64; 2], a: f64, b: f64, n: usize) -> impl Iterator<Item = [f64; 2]> {
+    (0..n).map(move |k| {
+        let t = std::f64::consts::TAU * k as f64 / n as f64;
+        [centre[0] + a * t.cos(), centre[1] + b * t.sin()]
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn paper_ellipse_fits_both_geometries() {
+        let b = 0.11;
+        let a = b * (1.0f64 - 0.94 * 0.94).sqrt();
+        for g in [Geometry::paper(), Geometry::paper_second()] {
+            let (r, phi) = path_margins(&g, ellipse_points(ELLIPSE_CENTRE, a, b, 360)).unwrap();
+            assert!(r[0] > 0.48 && r[1] < 0.67, "{r:?}");
+            assert!(phi[0] > 85f64.to_radians() && phi[1] < 130f64.to_radians(), "{phi:?}");
+        }
+    }
+}
