@@ -162,12 +162,12 @@ const DEG: f64 = std::f64::consts::PI / 180.0;
 /// the paper's ellipse shows a few millimetres of time-aligned error, as people do (the paper's
 /// unimpaired RMSE of ~3-4 mm in FML mode; FINDINGS.md: 4.5-4.8 mm time-aligned / 2.4-2.6 mm
 /// path with floor 0.1 and noise 0.2).
-pub const UNIMPAIRED_ERROR: ErrorModel = ErrorModel { noise_coefficient: 0.2, noise_correlation_time: 0.05, cocontraction: 0.05 };
+pub const UNIMPAIRED_ERROR: ErrorModel = ErrorModel { noise_coefficient: 0.2, noise_correlation_time: 0.02, cocontraction: 0.02 };
 
 /// Post-stroke error model: co-contraction doubled (stroke raises antagonist co-activation:
 /// Dewald et al. 1995, Chae et al. 2002) and noise coefficient 0.3 (more variable force in the
 /// paretic arm).
-pub const STROKE_ERROR: ErrorModel = ErrorModel { noise_coefficient: 0.3, noise_correlation_time: 0.05, cocontraction: 0.1 };
+pub const STROKE_ERROR: ErrorModel = ErrorModel { noise_coefficient: 0.3, noise_correlation_time: 0.02, cocontraction: 0.04 };
 
 /// No spasticity.
 pub const NO_SPASTICITY: Spasticity = Spasticity { gain: 0.0, w_slow: 0.5, lambda_l: 1.1, lambda_v: 0.01, reflex_delay: 0.030 };

@@ -21,10 +21,17 @@
 //!
 //! `qdd_d = J^-1 (xdd_d - Jdot qd)`, `tau = M(q) qdd_d + c(q, qd) + f(qd) - J^T F`.
 //!
-//! The velocity used is the estimate plus a lag compensation `qd = omega + lag * qdd_prev`
-//! (`velocity_lag`, the estimator's known delay, times the last commanded joint
-//! acceleration), because a delay `lag` in the damping term would otherwise reduce the
-//! rendered mass by about `B_d lag`. Near the parallelogram's singularity (|sin phi| <
+//! Joint state (q, qd) used in the law: by default a joint-state observer, as model-based
+//! controllers with coarse encoders use: each sample it predicts with the joint
+//! acceleration it commanded (`q += qd dt + qdd_d dt^2 / 2`, `qd += qdd_d dt`) and corrects
+//! with the encoder angle e = theta_enc - q (`q += 2 w dt e`, `qd += w^2 dt e`, a critically
+//! damped loop of bandwidth w = `observer_bandwidth`). With the paper's 2400 count/rev
+//! joint encoders a finite-difference velocity is so noisy (2.6 rad/s per count at 1 kHz)
+//! that its damping force swamps the rendered mass; the observer removes that noise
+//! without the lag a low-pass filter adds. With `observer_bandwidth` = 0 the law uses the
+//! encoder angle and the input velocity estimate plus a lag compensation
+//! `qd = omega + lag * qdd_prev` (`velocity_lag`, the estimator's known delay), because a
+//! delay `lag` in the damping term reduces the rendered mass by about `B_d lag`. Near the parallelogram's singularity (|sin phi| <
 //! `singular_sin`) J^-1 is replaced by a damped least-squares inverse and the update is
 //! flagged.
 
@@ -71,6 +78,9 @@ pub struct ImpedanceGains {
     /// Known delay of the velocity estimate (s), compensated with the last commanded
     /// acceleration; 0 disables the compensation.
     pub velocity_lag: f64,
+    /// Bandwidth (rad/s) of the controller's joint-state observer (see the module docs);
+    /// 0 = use the encoder angles and the estimated velocities directly.
+    pub observer_bandwidth: f64,
     /// Fraction (0..1) of the modelled joint friction fed forward.
     pub friction_compensation: f64,
     /// |sin(theta2 - theta1)| below which the damped inverse is used.
@@ -102,6 +112,7 @@ impl ImpedanceGains {
             ref_damping: 30.0,
             feedforward: 1.0,
             velocity_lag: 0.0,
+            observer_bandwidth: 20.0,
             friction_compensation: 1.0,
             singular_sin: 0.17,
             fes_gain: 50.0,
@@ -116,21 +127,27 @@ impl ImpedanceGains {
             if v.is_finite() && v > 0.0 {
                 Ok(())
             } else {
-                Err(format!("impedance gain {name} = {v}: expected a finite value > 0"))
+                Err(format!(
+                    "impedance gain {name} = {v}: expected a finite value > 0"
+                ))
             }
         };
         let nonneg = |name: &str, v: f64| {
             if v.is_finite() && v >= 0.0 {
                 Ok(())
             } else {
-                Err(format!("impedance gain {name} = {v}: expected a finite value >= 0"))
+                Err(format!(
+                    "impedance gain {name} = {v}: expected a finite value >= 0"
+                ))
             }
         };
         let unit = |name: &str, v: f64| {
             if (0.0..=1.0).contains(&v) {
                 Ok(())
             } else {
-                Err(format!("impedance gain {name} = {v}: expected a value in 0..1"))
+                Err(format!(
+                    "impedance gain {name} = {v}: expected a value in 0..1"
+                ))
             }
         };
         pos("mass", self.mass)?;
@@ -139,6 +156,7 @@ impl ImpedanceGains {
         nonneg("ref_damping", self.ref_damping)?;
         unit("feedforward", self.feedforward)?;
         nonneg("velocity_lag", self.velocity_lag)?;
+        nonneg("observer_bandwidth", self.observer_bandwidth)?;
         unit("friction_compensation", self.friction_compensation)?;
         unit("singular_sin", self.singular_sin)?;
         nonneg("fes_gain", self.fes_gain)?;
@@ -165,15 +183,29 @@ pub struct ImpedanceController {
     pub gains: ImpedanceGains,
     /// Joint acceleration commanded at the last update (rad/s^2).
     qdd_prev: [f64; 2],
+    /// Observer state: joint angles (rad) and velocities (rad/s); `None` before the first
+    /// sample.
+    observer: Option<([f64; 2], [f64; 2])>,
     singular: bool,
 }
 
 impl ImpedanceController {
-    pub fn new(model: RobotModel, mode: ImpedanceMode, gains: ImpedanceGains) -> Result<Self, String> {
+    pub fn new(
+        model: RobotModel,
+        mode: ImpedanceMode,
+        gains: ImpedanceGains,
+    ) -> Result<Self, String> {
         model.geometry.validate()?;
         model.dynamics.validate()?;
         gains.validate()?;
-        Ok(Self { model, mode, gains, qdd_prev: [0.0; 2], singular: false })
+        Ok(Self {
+            model,
+            mode,
+            gains,
+            qdd_prev: [0.0; 2],
+            observer: None,
+            singular: false,
+        })
     }
 
     /// Solves J x = rhs, with a damped least-squares inverse near the singularity.
@@ -191,11 +223,50 @@ impl ImpedanceController {
         let g = &self.model.geometry;
         let lambda2 = g.l1 * g.l4 * (s_min - sphi.abs()).max(1e-3);
         let jjt = [
-            [jac[0][0] * jac[0][0] + jac[0][1] * jac[0][1] + lambda2, jac[0][0] * jac[1][0] + jac[0][1] * jac[1][1]],
-            [jac[0][0] * jac[1][0] + jac[0][1] * jac[1][1], jac[1][0] * jac[1][0] + jac[1][1] * jac[1][1] + lambda2],
+            [
+                jac[0][0] * jac[0][0] + jac[0][1] * jac[0][1] + lambda2,
+                jac[0][0] * jac[1][0] + jac[0][1] * jac[1][1],
+            ],
+            [
+                jac[0][0] * jac[1][0] + jac[0][1] * jac[1][1],
+                jac[1][0] * jac[1][0] + jac[1][1] * jac[1][1] + lambda2,
+            ],
         ];
         let y = solve2(&jjt, rhs).unwrap_or([0.0; 2]);
         mat_t_vec(jac, y)
+    }
+
+    /// The joint-state observer: predict with the commanded acceleration, correct with the
+    /// encoder angle (alpha-beta gains of a critically damped loop at the bandwidth).
+    #[inline]
+    fn observe(&mut self, inp: &ControllerInput, dt: f64) -> ([f64; 2], [f64; 2]) {
+        let w = self.gains.observer_bandwidth;
+        let (q, qd) = match self.observer {
+            None => (inp.theta, inp.omega),
+            Some((q, qd)) => {
+                let a = self.qdd_prev;
+                let alpha = (2.0 * w * dt).min(1.0);
+                let beta = (w * dt) * (w * dt);
+                let mut qn = [0.0; 2];
+                let mut qdn = [0.0; 2];
+                for i in 0..2 {
+                    let qp = q[i] + qd[i] * dt + 0.5 * a[i] * dt * dt;
+                    let qdp = qd[i] + a[i] * dt;
+                    let e = inp.theta[i] - qp;
+                    qn[i] = qp + alpha * e;
+                    qdn[i] = qdp + beta / dt * e;
+                }
+                (qn, qdn)
+            }
+        };
+        // a non-finite sample restarts the observer from the measurement
+        let (q, qd) = if q.iter().chain(qd.iter()).all(|v| v.is_finite()) {
+            (q, qd)
+        } else {
+            (inp.theta, inp.omega)
+        };
+        self.observer = Some((q, qd));
+        (q, qd)
     }
 
     /// Last commanded joint acceleration (rad/s^2).
@@ -211,14 +282,25 @@ impl Controller for ImpedanceController {
 
     fn reset(&mut self, _input: &ControllerInput) {
         self.qdd_prev = [0.0; 2];
+        self.observer = None;
         self.singular = false;
     }
 
-    fn update(&mut self, inp: &ControllerInput, _dt: f64) -> ControllerOutput {
+    fn update(&mut self, inp: &ControllerInput, dt: f64) -> ControllerOutput {
         let g = self.gains;
-        let lag = g.velocity_lag;
-        let qd = [inp.omega[0] + lag * self.qdd_prev[0], inp.omega[1] + lag * self.qdd_prev[1]];
-        let k = self.model.kinematics(inp.theta, qd);
+        let (q, qd) = if g.observer_bandwidth > 0.0 {
+            self.observe(inp, dt)
+        } else {
+            let lag = g.velocity_lag;
+            (
+                inp.theta,
+                [
+                    inp.omega[0] + lag * self.qdd_prev[0],
+                    inp.omega[1] + lag * self.qdd_prev[1],
+                ],
+            )
+        };
+        let k = self.model.kinematics(q, qd);
         let f = [inp.force[0], inp.force[1]];
         let (kk, bk, ff) = match self.mode {
             ImpedanceMode::Tc => (g.stiffness, g.ref_damping, g.feedforward),
@@ -227,7 +309,9 @@ impl Controller for ImpedanceController {
         let r = &inp.reference;
         let mut rhs = [0.0; 2];
         for i in 0..2 {
-            let a_d = (f[i] + kk * (r.pos[i] - k.x[i]) + bk * (r.vel[i] - k.v[i])
+            let a_d = (f[i]
+                + kk * (r.pos[i] - k.x[i])
+                + bk * (r.vel[i] - k.v[i])
                 + ff * (g.mass * r.acc[i] + g.damping * r.vel[i])
                 - g.damping * k.v[i])
                 / g.mass;
@@ -241,7 +325,10 @@ impl Controller for ImpedanceController {
         let mq = mat_vec(&m, qdd);
         let jtf = mat_t_vec(&k.jac, f);
         let fc = g.friction_compensation;
-        let tau = [mq[0] + c[0] + fc * fr[0] - jtf[0], mq[1] + c[1] + fc * fr[1] - jtf[1]];
+        let tau = [
+            mq[0] + c[0] + fc * fr[0] - jtf[0],
+            mq[1] + c[1] + fc * fr[1] - jtf[1],
+        ];
         self.qdd_prev = qdd;
 
         let fes = if self.mode == ImpedanceMode::At {

@@ -50,7 +50,11 @@ pub enum KinematicsError {
     /// Distance |AB| outside the annulus the links can span.
     OutOfReach { r: f64, r_min: f64, r_max: f64 },
     /// Reachable by the links but the parallelogram angle is outside its limits.
-    JointLimit { phi: f64, phi_min: f64, phi_max: f64 },
+    JointLimit {
+        phi: f64,
+        phi_min: f64,
+        phi_max: f64,
+    },
     /// A non-finite input coordinate.
     NotFinite,
 }
@@ -90,14 +94,28 @@ impl Geometry {
     /// Given lengths with the default angle limits 15..165 deg (an assumption: the paper
     /// gives none; they keep |sin phi| >= 0.26 so the Jacobian stays well conditioned).
     pub fn with_lengths(l1: f64, l2: f64, l3: f64, l4: f64) -> Self {
-        Self { l1, l2, l3, l4, phi_min: 15f64.to_radians(), phi_max: 165f64.to_radians() }
+        Self {
+            l1,
+            l2,
+            l3,
+            l4,
+            phi_min: 15f64.to_radians(),
+            phi_max: 165f64.to_radians(),
+        }
     }
 
     /// Checks lengths and limits; the error names the offending field.
     pub fn validate(&self) -> Result<(), String> {
-        for (name, v) in [("l1", self.l1), ("l2", self.l2), ("l3", self.l3), ("l4", self.l4)] {
+        for (name, v) in [
+            ("l1", self.l1),
+            ("l2", self.l2),
+            ("l3", self.l3),
+            ("l4", self.l4),
+        ] {
             if !(v.is_finite() && v > 0.0 && v < 10.0) {
-                return Err(format!("link length {name} = {v} m: expected a finite length in (0, 10) m"));
+                return Err(format!(
+                    "link length {name} = {v} m: expected a finite length in (0, 10) m"
+                ));
             }
         }
         if (self.l3 - self.l1).abs() > 1e-9 {
@@ -112,7 +130,10 @@ impl Geometry {
                 self.l4, self.l2
             ));
         }
-        if !(self.phi_min > 0.0 && self.phi_min < self.phi_max && self.phi_max < std::f64::consts::PI) {
+        if !(self.phi_min > 0.0
+            && self.phi_min < self.phi_max
+            && self.phi_max < std::f64::consts::PI)
+        {
             return Err(format!(
                 "parallelogram angle limits phi_min = {} rad, phi_max = {} rad: expected 0 < phi_min < phi_max < pi",
                 self.phi_min, self.phi_max
@@ -172,11 +193,19 @@ impl Geometry {
         let (l1, l4) = (self.l1, self.l4);
         let cphi = (r2 - l1 * l1 - l4 * l4) / (2.0 * l1 * l4);
         if !(-1.0..=1.0).contains(&cphi) {
-            return Err(KinematicsError::OutOfReach { r, r_min: (l4 - l1).abs(), r_max: l1 + l4 });
+            return Err(KinematicsError::OutOfReach {
+                r,
+                r_min: (l4 - l1).abs(),
+                r_max: l1 + l4,
+            });
         }
         let phi = cphi.acos();
         if phi < self.phi_min - 1e-12 || phi > self.phi_max + 1e-12 {
-            return Err(KinematicsError::JointLimit { phi, phi_min: self.phi_min, phi_max: self.phi_max });
+            return Err(KinematicsError::JointLimit {
+                phi,
+                phi_min: self.phi_min,
+                phi_max: self.phi_max,
+            });
         }
         let th1 = p[1].atan2(p[0]) - (l4 * phi.sin()).atan2(l1 + l4 * cphi);
         Ok([th1, th1 + phi])
@@ -202,20 +231,36 @@ pub fn jacobian_sc_pub(g: &Geometry, s1: f64, c1: f64, s2: f64, c2: f64) -> Mat2
 }
 
 #[inline]
-pub(crate) fn jacobian_dot_sc(g: &Geometry, s1: f64, c1: f64, s2: f64, c2: f64, qd: [f64; 2]) -> Mat2 {
-    [[-g.l1 * c1 * qd[0], -g.l4 * c2 * qd[1]], [-g.l1 * s1 * qd[0], -g.l4 * s2 * qd[1]]]
+pub(crate) fn jacobian_dot_sc(
+    g: &Geometry,
+    s1: f64,
+    c1: f64,
+    s2: f64,
+    c2: f64,
+    qd: [f64; 2],
+) -> Mat2 {
+    [
+        [-g.l1 * c1 * qd[0], -g.l4 * c2 * qd[1]],
+        [-g.l1 * s1 * qd[0], -g.l4 * s2 * qd[1]],
+    ]
 }
 
 /// `m v`.
 #[inline]
 pub fn mat_vec(m: &Mat2, v: [f64; 2]) -> [f64; 2] {
-    [m[0][0] * v[0] + m[0][1] * v[1], m[1][0] * v[0] + m[1][1] * v[1]]
+    [
+        m[0][0] * v[0] + m[0][1] * v[1],
+        m[1][0] * v[0] + m[1][1] * v[1],
+    ]
 }
 
 /// `m^T v`.
 #[inline]
 pub fn mat_t_vec(m: &Mat2, v: [f64; 2]) -> [f64; 2] {
-    [m[0][0] * v[0] + m[1][0] * v[1], m[0][1] * v[0] + m[1][1] * v[1]]
+    [
+        m[0][0] * v[0] + m[1][0] * v[1],
+        m[0][1] * v[0] + m[1][1] * v[1],
+    ]
 }
 
 /// Solves `m x = b` for a 2x2 `m` by Cramer's rule; `None` when `m` is singular to
@@ -223,11 +268,18 @@ pub fn mat_t_vec(m: &Mat2, v: [f64; 2]) -> [f64; 2] {
 #[inline]
 pub fn solve2(m: &Mat2, b: [f64; 2]) -> Option<[f64; 2]> {
     let det = m[0][0] * m[1][1] - m[0][1] * m[1][0];
-    let scale = m[0][0].abs().max(m[0][1].abs()).max(m[1][0].abs()).max(m[1][1].abs());
-    if !(det.abs() > 1e-14 * scale * scale) {
+    let scale = m[0][0]
+        .abs()
+        .max(m[0][1].abs())
+        .max(m[1][0].abs())
+        .max(m[1][1].abs());
+    if det.is_nan() || det.abs() <= 1e-14 * scale * scale {
         return None;
     }
-    Some([(m[1][1] * b[0] - m[0][1] * b[1]) / det, (m[0][0] * b[1] - m[1][0] * b[0]) / det])
+    Some([
+        (m[1][1] * b[0] - m[0][1] * b[1]) / det,
+        (m[0][0] * b[1] - m[1][0] * b[0]) / det,
+    ])
 }
 
 /// The parallelogram's rigid-body dynamics in lumped form. Every body of the mechanism has
@@ -274,7 +326,10 @@ impl LumpedDynamics {
     /// Centrifugal torques (N m) given sin(phi).
     #[inline]
     pub fn centrifugal_s(&self, sphi: f64, qd: [f64; 2]) -> [f64; 2] {
-        [-self.b * sphi * qd[1] * qd[1], self.b * sphi * qd[0] * qd[0]]
+        [
+            -self.b * sphi * qd[1] * qd[1],
+            self.b * sphi * qd[0] * qd[0],
+        ]
     }
 
     /// Centrifugal torques (N m) at q, qd.
@@ -308,7 +363,10 @@ impl LumpedDynamics {
 
     pub fn validate(&self) -> Result<(), String> {
         if !(self.a11 > 0.0 && self.a22 > 0.0 && self.a11.is_finite() && self.a22.is_finite()) {
-            return Err(format!("lumped inertias a11 = {}, a22 = {} kg m^2: expected positive", self.a11, self.a22));
+            return Err(format!(
+                "lumped inertias a11 = {}, a22 = {} kg m^2: expected positive",
+                self.a11, self.a22
+            ));
         }
         if !(self.b.is_finite() && self.b * self.b < self.a11 * self.a22) {
             return Err(format!(
@@ -318,12 +376,22 @@ impl LumpedDynamics {
             ));
         }
         for i in 0..2 {
-            if !(self.viscous[i] >= 0.0 && self.coulomb[i] >= 0.0 && self.viscous[i].is_finite() && self.coulomb[i].is_finite()) {
-                return Err(format!("joint {} friction: expected viscous and coulomb >= 0", i + 1));
+            if !(self.viscous[i] >= 0.0
+                && self.coulomb[i] >= 0.0
+                && self.viscous[i].is_finite()
+                && self.coulomb[i].is_finite())
+            {
+                return Err(format!(
+                    "joint {} friction: expected viscous and coulomb >= 0",
+                    i + 1
+                ));
             }
         }
         if !(self.coulomb_width > 0.0 && self.coulomb_width.is_finite()) {
-            return Err(format!("coulomb_width = {} rad/s: expected > 0", self.coulomb_width));
+            return Err(format!(
+                "coulomb_width = {} rad/s: expected > 0",
+                self.coulomb_width
+            ));
         }
         Ok(())
     }
@@ -394,11 +462,23 @@ mod tests {
     #[test]
     fn inverse_errors_instead_of_nan() {
         let g = Geometry::paper();
-        assert!(matches!(g.inverse([0.0, 0.95]), Err(KinematicsError::OutOfReach { .. })));
-        assert!(matches!(g.inverse([0.0, 0.1]), Err(KinematicsError::OutOfReach { .. })));
+        assert!(matches!(
+            g.inverse([0.0, 0.95]),
+            Err(KinematicsError::OutOfReach { .. })
+        ));
+        assert!(matches!(
+            g.inverse([0.0, 0.1]),
+            Err(KinematicsError::OutOfReach { .. })
+        ));
         // reachable by the links but folded beyond phi_max
-        assert!(matches!(g.inverse([0.0, 0.31]), Err(KinematicsError::JointLimit { .. })));
-        assert!(matches!(g.inverse([f64::NAN, 0.5]), Err(KinematicsError::NotFinite)));
+        assert!(matches!(
+            g.inverse([0.0, 0.31]),
+            Err(KinematicsError::JointLimit { .. })
+        ));
+        assert!(matches!(
+            g.inverse([f64::NAN, 0.5]),
+            Err(KinematicsError::NotFinite)
+        ));
         let e = g.inverse([0.0, 0.95]).unwrap_err().to_string();
         assert!(e.contains("out of reach"), "{e}");
     }

@@ -18,7 +18,7 @@
 //! # Safety
 //! All functions are `unsafe`: the pointer arguments must satisfy the FMI 2.0 C API contract
 //! (valid for the given lengths, components and states returned by this layer and not freed).
-#![allow(clippy::missing_safety_doc)]
+#![allow(clippy::missing_safety_doc, non_upper_case_globals)]
 
 use crate::ffi::fmi2Status::{fmi2Error, fmi2Fatal, fmi2OK};
 use crate::ffi::*;
@@ -230,6 +230,14 @@ unsafe fn instantiate_inner<M: Model>(
         logging_on != 0,
         model,
     );
+    if let Some(d) = &inst.ctx.resources_dir {
+        if !d.is_dir() {
+            inst.warning(&format!(
+                "fmi2Instantiate: the resources directory {} does not exist",
+                d.display()
+            ));
+        }
+    }
     if inst.tracing() {
         inst.log(
             fmi2OK,

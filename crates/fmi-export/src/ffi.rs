@@ -2,7 +2,7 @@
 //!
 //! Enumerations coming *from* the host (`fmi2Type`, `fmi2StatusKind`) are taken as plain
 //! `c_int` so that an out-of-range value from C is a checked error, not undefined behaviour.
-#![allow(non_camel_case_types, non_snake_case)]
+#![allow(non_camel_case_types, non_snake_case, non_upper_case_globals)]
 
 use std::ffi::{c_char, c_int, c_uint, c_void};
 

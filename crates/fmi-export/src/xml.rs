@@ -267,7 +267,7 @@ pub fn base_unit(unit: &str) -> Option<([i32; 8], f64)> {
     let mut factor = 1.0;
     let mut sign = 1;
     let mut tok = String::new();
-    let mut flush = |tok: &mut String, sign: i32, exps: &mut [i32; 8], factor: &mut f64| -> bool {
+    let flush = |tok: &mut String, sign: i32, exps: &mut [i32; 8], factor: &mut f64| -> bool {
         if tok.is_empty() {
             return true;
         }

@@ -115,11 +115,46 @@ impl Model for SpringMass {
         VARS.get_or_init(|| {
             vec![
                 real("m", M, Causality::Parameter, Some(1.0), Some("kg"), "mass"),
-                real("k", K, Causality::Parameter, Some(1.0), Some("N/m"), "wall spring stiffness"),
-                real("kc", KC, Causality::Parameter, Some(0.0), Some("N/m"), "coupling spring stiffness"),
-                real("x0", X0, Causality::Parameter, Some(0.0), Some("m"), "initial position"),
-                real("v0", V0, Causality::Parameter, Some(0.0), Some("m/s"), "initial velocity"),
-                real("x_other", X_OTHER, Causality::Input, Some(0.0), Some("m"), "position of the coupled mass"),
+                real(
+                    "k",
+                    K,
+                    Causality::Parameter,
+                    Some(1.0),
+                    Some("N/m"),
+                    "wall spring stiffness",
+                ),
+                real(
+                    "kc",
+                    KC,
+                    Causality::Parameter,
+                    Some(0.0),
+                    Some("N/m"),
+                    "coupling spring stiffness",
+                ),
+                real(
+                    "x0",
+                    X0,
+                    Causality::Parameter,
+                    Some(0.0),
+                    Some("m"),
+                    "initial position",
+                ),
+                real(
+                    "v0",
+                    V0,
+                    Causality::Parameter,
+                    Some(0.0),
+                    Some("m/s"),
+                    "initial velocity",
+                ),
+                real(
+                    "x_other",
+                    X_OTHER,
+                    Causality::Input,
+                    Some(0.0),
+                    Some("m"),
+                    "position of the coupled mass",
+                ),
                 real("x", X, Causality::Output, None, Some("m"), "position"),
                 real("v", V, Causality::Output, None, Some("m/s"), "velocity"),
             ]
@@ -280,10 +315,31 @@ impl Model for Integrator {
         static VARS: OnceLock<Vec<Variable>> = OnceLock::new();
         VARS.get_or_init(|| {
             vec![
-                real("gain", GAIN, Causality::Parameter, Some(1.0), Some("1/s"), "gain"),
-                real("y0", Y0, Causality::Parameter, Some(0.0), None, "initial output"),
+                real(
+                    "gain",
+                    GAIN,
+                    Causality::Parameter,
+                    Some(1.0),
+                    Some("1/s"),
+                    "gain",
+                ),
+                real(
+                    "y0",
+                    Y0,
+                    Causality::Parameter,
+                    Some(0.0),
+                    None,
+                    "initial output",
+                ),
                 real("u", U, Causality::Input, Some(0.0), None, "input"),
-                real("y", Y, Causality::Output, None, None, "integral of gain * u"),
+                real(
+                    "y",
+                    Y,
+                    Causality::Output,
+                    None,
+                    None,
+                    "integral of gain * u",
+                ),
             ]
         })
     }
@@ -336,8 +392,20 @@ mod tests {
 
     fn pair() -> (SpringMassParams, SpringMassParams) {
         (
-            SpringMassParams { m: 1.0, k: 4.0, kc: 2.0, x0: 0.1, v0: 0.0 },
-            SpringMassParams { m: 2.0, k: 1.0, kc: 2.0, x0: -0.05, v0: 0.3 },
+            SpringMassParams {
+                m: 1.0,
+                k: 4.0,
+                kc: 2.0,
+                x0: 0.1,
+                v0: 0.0,
+            },
+            SpringMassParams {
+                m: 2.0,
+                k: 1.0,
+                kc: 2.0,
+                x0: -0.05,
+                v0: 0.3,
+            },
         )
     }
 
@@ -370,7 +438,13 @@ mod tests {
     /// (semigroup property) and conserves the oscillator's energy about the equilibrium.
     #[test]
     fn exact_step_is_a_semigroup_and_conserves_energy() {
-        let p = SpringMassParams { m: 1.5, k: 3.0, kc: 1.0, x0: 0.0, v0: 0.0 };
+        let p = SpringMassParams {
+            m: 1.5,
+            k: 3.0,
+            kc: 1.0,
+            x0: 0.0,
+            v0: 0.0,
+        };
         let (x, v, u) = (0.2, -0.4, 0.3);
         let (x1, v1) = SpringMass::exact_step(&p, x, v, u, 0.5);
         let (mut xs, mut vs) = (x, v);

@@ -7,9 +7,15 @@ use std::path::PathBuf;
 #[derive(Debug)]
 pub enum MasterError {
     /// A file could not be read or written.
-    Io { path: PathBuf, source: std::io::Error },
+    Io {
+        path: PathBuf,
+        source: std::io::Error,
+    },
     /// A system description that is not valid JSON or does not fit the schema.
-    Json { path: Option<PathBuf>, message: String },
+    Json {
+        path: Option<PathBuf>,
+        message: String,
+    },
     /// A system description that is well-formed but inconsistent (names, causalities,
     /// step sizes, ...). The message names the offending entry and the nearest valid names.
     Config(String),
@@ -46,7 +52,11 @@ impl fmt::Display for MasterError {
             MasterError::Json {
                 path: Some(path),
                 message,
-            } => write!(f, "{}: invalid system description: {message}", path.display()),
+            } => write!(
+                f,
+                "{}: invalid system description: {message}",
+                path.display()
+            ),
             MasterError::Json {
                 path: None,
                 message,

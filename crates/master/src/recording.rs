@@ -118,7 +118,11 @@ mod tests {
         let cap = r.data.capacity();
         r.push_row(0.0, [1.0 / 3.0, -2.5e-9].into_iter());
         r.push_row(0.001, [1e20, 0.1 + 0.2].into_iter());
-        assert_eq!(r.data.capacity(), cap, "pushing within capacity reallocated");
+        assert_eq!(
+            r.data.capacity(),
+            cap,
+            "pushing within capacity reallocated"
+        );
         let mut out = Vec::new();
         r.write_csv_to(&mut out).unwrap();
         let text = String::from_utf8(out).unwrap();

@@ -339,7 +339,7 @@ impl Simulation {
         // Connections and recorded variables become read slots.
         let mut reads: Vec<Reads> = (0..units.len()).map(|_| Reads::default()).collect();
         let mut inputs: Vec<Inputs> = (0..units.len()).map(|_| Inputs::default()).collect();
-        let mut slot = |reads: &mut Vec<Reads>, u: usize, vr: u32| -> usize {
+        let slot = |reads: &mut Vec<Reads>, u: usize, vr: u32| -> usize {
             let r = &mut reads[u];
             match r.vrs.iter().position(|&x| x == vr) {
                 Some(i) => i,
@@ -351,8 +351,20 @@ impl Simulation {
         };
         let mut connected_inputs: HashMap<(usize, u32), String> = HashMap::new();
         for c in &desc.connections {
-            let (su, sv) = resolve("connection from", &c.from, &units, &index, Some(Causality::Output))?;
-            let (du, dv) = resolve("connection to", &c.to, &units, &index, Some(Causality::Input))?;
+            let (su, sv) = resolve(
+                "connection from",
+                &c.from,
+                &units,
+                &index,
+                Some(Causality::Output),
+            )?;
+            let (du, dv) = resolve(
+                "connection to",
+                &c.to,
+                &units,
+                &index,
+                Some(Causality::Input),
+            )?;
             if sv.causality != Causality::Output {
                 return Err(MasterError::config(format!(
                     "connection {} -> {}: '{}' is {}, a connection must start at an output{}",
@@ -549,7 +561,9 @@ impl Simulation {
     /// exits initialization. Records the row at start_time.
     pub fn initialize(&mut self) -> Result<()> {
         if self.phase != Phase::Configured {
-            return Err(MasterError::config("initialize: the simulation was already initialized"));
+            return Err(MasterError::config(
+                "initialize: the simulation was already initialized",
+            ));
         }
         let start = Instant::now();
         let stop = Some(self.desc.stop_time);

@@ -239,12 +239,11 @@ impl SystemDescription {
 
     /// Parses JSON; relative FMU paths are resolved against `base_dir`.
     pub fn from_json(text: &str, base_dir: Option<&Path>) -> Result<Self> {
-        let mut desc: SystemDescription = serde_json::from_str(text).map_err(|e| {
-            MasterError::Json {
+        let mut desc: SystemDescription =
+            serde_json::from_str(text).map_err(|e| MasterError::Json {
                 path: None,
                 message: e.to_string(),
-            }
-        })?;
+            })?;
         if let Some(base) = base_dir {
             desc.resolve_paths(base);
         }
@@ -356,9 +355,18 @@ mod tests {
             "record": ["traj.target_x"]
         }"#;
         let d = SystemDescription::from_json(text, Some(Path::new("/base"))).unwrap();
-        assert_eq!(d.fmus[0].path.as_deref(), Some(Path::new("/base/fmus/trajectory.fmu")));
-        assert_eq!(d.fmus[0].parameters["eccentricity"], ParamValue::Number(0.94));
-        assert_eq!(d.fmus[0].parameters["path_shape"], ParamValue::Text("circle".into()));
+        assert_eq!(
+            d.fmus[0].path.as_deref(),
+            Some(Path::new("/base/fmus/trajectory.fmu"))
+        );
+        assert_eq!(
+            d.fmus[0].parameters["eccentricity"],
+            ParamValue::Number(0.94)
+        );
+        assert_eq!(
+            d.fmus[0].parameters["path_shape"],
+            ParamValue::Text("circle".into())
+        );
         assert_eq!(d.fmus[0].parameters["on"], ParamValue::Bool(true));
         assert_eq!(d.start_time, 0.0);
         assert_eq!(d.record_every, 1);

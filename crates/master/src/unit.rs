@@ -11,7 +11,9 @@ pub enum ScalarKind {
     Boolean,
     String,
     /// Read and written as an FMI Integer: the items as (name, value).
-    Enumeration { items: Vec<(String, i32)> },
+    Enumeration {
+        items: Vec<(String, i32)>,
+    },
 }
 
 impl ScalarKind {

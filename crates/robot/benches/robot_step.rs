@@ -2,14 +2,25 @@
 //! TC), strap attached to a hand moving on a circle, default 4 sub-steps.
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use pulsr_robot::workspace::ELLIPSE_CENTRE;
-use pulsr_robot::{ControlMode, HandState, ImpedanceMode, PulsrConfig, PulsrSystem, Reference, StepInputs};
+use pulsr_robot::{
+    ControlMode, HandState, ImpedanceMode, PulsrConfig, PulsrSystem, Reference, StepInputs,
+};
 
 fn bench(c: &mut Criterion) {
     for (name, mode) in [("fml", ImpedanceMode::Fml), ("tc", ImpedanceMode::Tc)] {
-        let cfg = PulsrConfig { control: ControlMode::Impedance(mode), ..Default::default() };
+        let cfg = PulsrConfig {
+            control: ControlMode::Impedance(mode),
+            ..Default::default()
+        };
         let mut sys = PulsrSystem::new(cfg).unwrap();
-        let hand = HandState { pos: ELLIPSE_CENTRE, vel: [0.0; 2] };
-        let reference = Reference { pos: ELLIPSE_CENTRE, ..Default::default() };
+        let hand = HandState {
+            pos: ELLIPSE_CENTRE,
+            vel: [0.0; 2],
+        };
+        let reference = Reference {
+            pos: ELLIPSE_CENTRE,
+            ..Default::default()
+        };
         sys.initialize(0.0, hand, reference).unwrap();
         let h = 1e-3;
         let mut k = 0u64;
@@ -23,7 +34,14 @@ fn bench(c: &mut Criterion) {
                 let vel = [-0.03 * w * s, 0.03 * w * co];
                 let inp = StepInputs {
                     hand: HandState { pos, vel },
-                    reference: Reference { pos, vel, acc: [-w * w * (pos[0] - ELLIPSE_CENTRE[0]), -w * w * (pos[1] - ELLIPSE_CENTRE[1])] },
+                    reference: Reference {
+                        pos,
+                        vel,
+                        acc: [
+                            -w * w * (pos[0] - ELLIPSE_CENTRE[0]),
+                            -w * w * (pos[1] - ELLIPSE_CENTRE[1]),
+                        ],
+                    },
                     ..Default::default()
                 };
                 sys.step(h, black_box(&inp)).unwrap();

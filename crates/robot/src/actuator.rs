@@ -19,20 +19,33 @@ pub struct ActuatorParams {
 
 impl Default for ActuatorParams {
     fn default() -> Self {
-        Self { peak: 35.0, continuous: 12.5, rating_window: 5.0 }
+        Self {
+            peak: 35.0,
+            continuous: 12.5,
+            rating_window: 5.0,
+        }
     }
 }
 
 impl ActuatorParams {
     pub fn validate(&self) -> Result<(), String> {
         if !(self.peak.is_finite() && self.peak > 0.0) {
-            return Err(format!("actuator peak torque = {} N m: expected > 0", self.peak));
+            return Err(format!(
+                "actuator peak torque = {} N m: expected > 0",
+                self.peak
+            ));
         }
         if !(self.continuous.is_finite() && self.continuous > 0.0) {
-            return Err(format!("actuator continuous rating = {} N m: expected > 0", self.continuous));
+            return Err(format!(
+                "actuator continuous rating = {} N m: expected > 0",
+                self.continuous
+            ));
         }
         if !(self.rating_window.is_finite() && self.rating_window > 0.0) {
-            return Err(format!("actuator rating window = {} s: expected > 0", self.rating_window));
+            return Err(format!(
+                "actuator rating window = {} s: expected > 0",
+                self.rating_window
+            ));
         }
         Ok(())
     }
@@ -52,7 +65,12 @@ pub struct Actuators {
 
 impl Actuators {
     pub fn new(params: ActuatorParams) -> Self {
-        Self { params, mean_square: [0.0; 2], saturated: [false; 2], over_rating: [false; 2] }
+        Self {
+            params,
+            mean_square: [0.0; 2],
+            saturated: [false; 2],
+            over_rating: [false; 2],
+        }
     }
 
     /// Clips `cmd` to the peak (a non-finite command gives 0 and is flagged), updates the
@@ -113,7 +131,10 @@ mod tests {
         }
         let t = trip.expect("20 N m must trip the 12.5 N m rating");
         let expected = -5.0 * (1.0 - (12.5f64 / 20.0).powi(2)).ln();
-        assert!((t - expected).abs() < 0.01, "tripped at {t}, expected {expected}");
+        assert!(
+            (t - expected).abs() < 0.01,
+            "tripped at {t}, expected {expected}"
+        );
         assert!(!a.over_rating[1], "10 N m stays within the rating");
     }
 }

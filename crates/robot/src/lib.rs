@@ -19,4 +19,7 @@ pub use plant::{JointState, Plant};
 pub use pulsr_controllers::{Geometry, ImpedanceGains, ImpedanceMode, KinematicsError, Reference};
 pub use sensors::{EncoderParams, ForceSensorParams, VelocityEstimator};
 pub use strap::{HandState, StrapParams};
-pub use system::{BuiltinController, ControlMode, EnergyLedger, ForceOutput, PulsrConfig, PulsrOutputs, PulsrSystem, StepInputs};
+pub use system::{
+    BuiltinController, ControlMode, EnergyLedger, ForceOutput, PulsrConfig, PulsrOutputs,
+    PulsrSystem, StepInputs,
+};

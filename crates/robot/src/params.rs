@@ -28,7 +28,11 @@ pub struct BarSpec {
 
 impl Default for BarSpec {
     fn default() -> Self {
-        Self { width: 0.0508, thickness: 0.00635, density: 2700.0 }
+        Self {
+            width: 0.0508,
+            thickness: 0.00635,
+            density: 2700.0,
+        }
     }
 }
 
@@ -131,7 +135,10 @@ impl RobotParams {
             + m5 * g.l4 * g.l4
             + 2.0 * mj * g.l2 * g.l2 // joints D and E
             + jr;
-        let b = m3 * (g.l3 / 2.0) * g.l2 + m4 * g.l1 * (g.l4 / 2.0) + m5 * g.l1 * g.l4 + mj * g.l1 * g.l2;
+        let b = m3 * (g.l3 / 2.0) * g.l2
+            + m4 * g.l1 * (g.l4 / 2.0)
+            + m5 * g.l1 * g.l4
+            + mj * g.l1 * g.l2;
         LumpedDynamics {
             a11,
             a22,
@@ -144,13 +151,20 @@ impl RobotParams {
 
     /// The exact model, as a controller configured with perfect knowledge would hold it.
     pub fn model(&self) -> RobotModel {
-        RobotModel { geometry: self.geometry, dynamics: self.lumped() }
+        RobotModel {
+            geometry: self.geometry,
+            dynamics: self.lumped(),
+        }
     }
 
     pub fn validate(&self) -> Result<(), String> {
         self.geometry.validate()?;
         let b = &self.bar;
-        for (name, v) in [("bar width", b.width), ("bar thickness", b.thickness), ("bar density", b.density)] {
+        for (name, v) in [
+            ("bar width", b.width),
+            ("bar thickness", b.thickness),
+            ("bar density", b.density),
+        ] {
             if !(v.is_finite() && v > 0.0) {
                 return Err(format!("{name} = {v}: expected > 0"));
             }

@@ -46,7 +46,9 @@ impl Plant {
 
     /// Kinetic energy (J).
     pub fn kinetic_energy(&self) -> f64 {
-        self.model.dynamics.kinetic_energy(self.state.q, self.state.qd)
+        self.model
+            .dynamics
+            .kinetic_energy(self.state.q, self.state.qd)
     }
 
     /// One sub-step of `h` (s) with joint torques `tau` (N m) and the force on B given by
@@ -74,11 +76,17 @@ impl Plant {
         let c = d.centrifugal_s(sphi, qd);
         let fr = d.friction(qd);
         let jtf = mat_t_vec(&jac, fb);
-        let rhs = [tau[0] + jtf[0] - c[0] - fr[0], tau[1] + jtf[1] - c[1] - fr[1]];
+        let rhs = [
+            tau[0] + jtf[0] - c[0] - fr[0],
+            tau[1] + jtf[1] - c[1] - fr[1],
+        ];
         // M is positive definite (validated), so the solve cannot fail
         let qdd = solve2(&m, rhs).unwrap_or([0.0; 2]);
         let qd_new = [qd[0] + h * qdd[0], qd[1] + h * qdd[1]];
-        self.state = JointState { q: [q[0] + h * qd_new[0], q[1] + h * qd_new[1]], qd: qd_new };
+        self.state = JointState {
+            q: [q[0] + h * qd_new[0], q[1] + h * qd_new[1]],
+            qd: qd_new,
+        };
         (fb, fr)
     }
 }

@@ -21,7 +21,11 @@ pub struct EncoderParams {
 
 impl Default for EncoderParams {
     fn default() -> Self {
-        Self { pulses_per_rev: 600.0, decoding: 4.0, mount_ratio: 1.0 }
+        Self {
+            pulses_per_rev: 600.0,
+            decoding: 4.0,
+            mount_ratio: 1.0,
+        }
     }
 }
 
@@ -51,13 +55,22 @@ impl EncoderParams {
 
     pub fn validate(&self) -> Result<(), String> {
         if !(self.pulses_per_rev.is_finite() && self.pulses_per_rev >= 1.0) {
-            return Err(format!("encoder pulses per revolution = {}: expected >= 1", self.pulses_per_rev));
+            return Err(format!(
+                "encoder pulses per revolution = {}: expected >= 1",
+                self.pulses_per_rev
+            ));
         }
         if ![1.0, 2.0, 4.0].contains(&self.decoding) {
-            return Err(format!("encoder decoding = {}: expected 1, 2 or 4", self.decoding));
+            return Err(format!(
+                "encoder decoding = {}: expected 1, 2 or 4",
+                self.decoding
+            ));
         }
         if !(self.mount_ratio.is_finite() && self.mount_ratio > 0.0) {
-            return Err(format!("encoder mount ratio = {}: expected > 0", self.mount_ratio));
+            return Err(format!(
+                "encoder mount ratio = {}: expected > 0",
+                self.mount_ratio
+            ));
         }
         Ok(())
     }
@@ -77,7 +90,11 @@ pub struct VelocityEstimator {
 
 impl VelocityEstimator {
     pub fn new(tau: f64) -> Self {
-        Self { tau, prev_angle: [0.0; 2], omega: [0.0; 2] }
+        Self {
+            tau,
+            prev_angle: [0.0; 2],
+            omega: [0.0; 2],
+        }
     }
 
     /// Starts from a known state (the robot homed and at `omega`).
@@ -90,11 +107,10 @@ impl VelocityEstimator {
     #[inline]
     pub fn update(&mut self, angle: [f64; 2], dt: f64) -> [f64; 2] {
         let alpha = dt / (self.tau + dt);
-        for i in 0..2 {
-            let raw = (angle[i] - self.prev_angle[i]) / dt;
-            self.omega[i] += alpha * (raw - self.omega[i]);
-            self.prev_angle[i] = angle[i];
+        for ((w, a), p) in self.omega.iter_mut().zip(angle).zip(self.prev_angle) {
+            *w += alpha * ((a - p) / dt - *w);
         }
+        self.prev_angle = angle;
         self.omega
     }
 
@@ -121,14 +137,21 @@ pub struct ForceSensorParams {
 
 impl Default for ForceSensorParams {
     fn default() -> Self {
-        Self { noise_sd: 0.0, bias: [0.0; 3], seed: 1 }
+        Self {
+            noise_sd: 0.0,
+            bias: [0.0; 3],
+            seed: 1,
+        }
     }
 }
 
 impl ForceSensorParams {
     pub fn validate(&self) -> Result<(), String> {
         if !(self.noise_sd.is_finite() && self.noise_sd >= 0.0) {
-            return Err(format!("force sensor noise sd = {} N: expected >= 0", self.noise_sd));
+            return Err(format!(
+                "force sensor noise sd = {} N: expected >= 0",
+                self.noise_sd
+            ));
         }
         if !self.bias.iter().all(|b| b.is_finite()) {
             return Err("force sensor bias: expected finite values".into());
@@ -146,7 +169,10 @@ pub struct ForceSensor {
 
 impl ForceSensor {
     pub fn new(params: ForceSensorParams) -> Self {
-        Self { params, rng: SplitMix64::new(params.seed) }
+        Self {
+            params,
+            rng: SplitMix64::new(params.seed),
+        }
     }
 
     /// Reading (N, table frame x, y and vertical z) for the true planar force on B.
@@ -189,7 +215,10 @@ mod tests {
 
     #[test]
     fn velocity_estimate_lags_by_half_sample_plus_tau() {
-        let e = EncoderParams { mount_ratio: 100.0, ..Default::default() };
+        let e = EncoderParams {
+            mount_ratio: 100.0,
+            ..Default::default()
+        };
         let mut v = VelocityEstimator::new(0.005);
         let dt = 1e-3;
         let a = 2.0; // rad/s^2 ramp of velocity
@@ -207,7 +236,11 @@ mod tests {
 
     #[test]
     fn force_sensor_bias_noise_and_seed() {
-        let p = ForceSensorParams { noise_sd: 0.5, bias: [1.0, -2.0, 0.5], seed: 9 };
+        let p = ForceSensorParams {
+            noise_sd: 0.5,
+            bias: [1.0, -2.0, 0.5],
+            seed: 9,
+        };
         let mut a = ForceSensor::new(p);
         let mut b = ForceSensor::new(p);
         let n = 20_000;
@@ -219,7 +252,11 @@ mod tests {
                 mean[i] += r[i] / n as f64;
             }
         }
-        assert!((mean[0] - 4.0).abs() < 0.02 && (mean[1] - 2.0).abs() < 0.02 && (mean[2] - 0.5).abs() < 0.02);
+        assert!(
+            (mean[0] - 4.0).abs() < 0.02
+                && (mean[1] - 2.0).abs() < 0.02
+                && (mean[2] - 0.5).abs() < 0.02
+        );
         let mut clean = ForceSensor::new(ForceSensorParams::default());
         assert_eq!(clean.read([3.0, 4.0]), [3.0, 4.0, 0.0]);
     }

@@ -21,7 +21,11 @@ pub struct StrapParams {
 
 impl Default for StrapParams {
     fn default() -> Self {
-        Self { stiffness: 3000.0, damping: 40.0, attached: true }
+        Self {
+            stiffness: 3000.0,
+            damping: 40.0,
+            attached: true,
+        }
     }
 }
 
@@ -29,7 +33,13 @@ impl StrapParams {
     /// Force the strap applies ON the robot at B (N) for B at `xb`, `vb` and the hand at
     /// `xh`, `vh`; the hand feels the opposite.
     #[inline]
-    pub fn force_on_robot(&self, xb: [f64; 2], vb: [f64; 2], xh: [f64; 2], vh: [f64; 2]) -> [f64; 2] {
+    pub fn force_on_robot(
+        &self,
+        xb: [f64; 2],
+        vb: [f64; 2],
+        xh: [f64; 2],
+        vh: [f64; 2],
+    ) -> [f64; 2] {
         [
             self.stiffness * (xh[0] - xb[0]) + self.damping * (vh[0] - vb[0]),
             self.stiffness * (xh[1] - xb[1]) + self.damping * (vh[1] - vb[1]),
@@ -38,10 +48,16 @@ impl StrapParams {
 
     pub fn validate(&self) -> Result<(), String> {
         if !(self.stiffness.is_finite() && self.stiffness >= 0.0) {
-            return Err(format!("strap stiffness = {} N/m: expected >= 0", self.stiffness));
+            return Err(format!(
+                "strap stiffness = {} N/m: expected >= 0",
+                self.stiffness
+            ));
         }
         if !(self.damping.is_finite() && self.damping >= 0.0) {
-            return Err(format!("strap damping = {} N s/m: expected >= 0", self.damping));
+            return Err(format!(
+                "strap damping = {} N s/m: expected >= 0",
+                self.damping
+            ));
         }
         Ok(())
     }

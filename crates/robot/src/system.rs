@@ -24,8 +24,8 @@ use crate::sensors::{EncoderParams, ForceSensor, ForceSensorParams, VelocityEsti
 use crate::strap::{HandState, StrapParams};
 use pulsr_controllers::robot_model::solve2;
 use pulsr_controllers::{
-    Controller, ControllerInput, ControllerOutput, ImpedanceController, ImpedanceGains, ImpedanceMode,
-    Reference, RobotModel,
+    Controller, ControllerInput, ControllerOutput, ImpedanceController, ImpedanceGains,
+    ImpedanceMode, Reference, RobotModel,
 };
 use serde::{Deserialize, Serialize};
 
@@ -136,13 +136,22 @@ impl PulsrConfig {
         self.encoder.validate()?;
         self.force_sensor.validate()?;
         if !(self.velocity_filter_tau.is_finite() && self.velocity_filter_tau >= 0.0) {
-            return Err(format!("velocity filter tau = {} s: expected >= 0", self.velocity_filter_tau));
+            return Err(format!(
+                "velocity filter tau = {} s: expected >= 0",
+                self.velocity_filter_tau
+            ));
         }
         if !(self.max_substep.is_finite() && self.max_substep > 0.0) {
-            return Err(format!("max substep = {} s: expected > 0", self.max_substep));
+            return Err(format!(
+                "max substep = {} s: expected > 0",
+                self.max_substep
+            ));
         }
         if !(self.control_period.is_finite() && self.control_period > 0.0) {
-            return Err(format!("control period = {} s: expected > 0", self.control_period));
+            return Err(format!(
+                "control period = {} s: expected > 0",
+                self.control_period
+            ));
         }
         Ok(())
     }
@@ -275,20 +284,33 @@ impl PulsrSystem {
     /// Places B at `hand` (strap attached; inverse kinematics, joint velocities from the
     /// hand velocity) or, with no strap, on the reference; the strap starts at rest. The
     /// estimator starts converged, the controller is reset; outputs are valid afterwards.
-    pub fn initialize(&mut self, t0: f64, hand: HandState, reference: Reference) -> Result<(), String> {
+    pub fn initialize(
+        &mut self,
+        t0: f64,
+        hand: HandState,
+        reference: Reference,
+    ) -> Result<(), String> {
         let (pos, vel, what) = if self.config.strap.attached {
             (hand.pos, hand.vel, "hand")
         } else {
             (reference.pos, reference.vel, "target")
         };
         let g = self.config.robot.geometry;
-        let q = g
-            .inverse(pos)
-            .map_err(|e| format!("pulsr: cannot place end effector B on the {what} at ({:.4}, {:.4}) m: {e}", pos[0], pos[1]))?;
+        let q = g.inverse(pos).map_err(|e| {
+            format!(
+                "pulsr: cannot place end effector B on the {what} at ({:.4}, {:.4}) m: {e}",
+                pos[0], pos[1]
+            )
+        })?;
         let jac = g.jacobian(q);
-        let qd = solve2(&jac, vel).ok_or_else(|| format!("pulsr: singular Jacobian at the {what} position"))?;
+        let qd = solve2(&jac, vel)
+            .ok_or_else(|| format!("pulsr: singular Jacobian at the {what} position"))?;
         self.set_state(t0, JointState { q, qd });
-        self.hand_prev = if self.config.strap.attached { hand } else { HandState { pos, vel } };
+        self.hand_prev = if self.config.strap.attached {
+            hand
+        } else {
+            HandState { pos, vel }
+        };
         let enc = self.encoder_angles();
         self.velocity.reset(enc, qd);
         self.actuators = Actuators::new(self.config.actuators);
@@ -367,7 +389,8 @@ impl PulsrSystem {
         o.encoder_theta = [e.angle(o.encoder_count[0]), e.angle(o.encoder_count[1])];
         let g = &self.config.robot.geometry;
         let sphi = (s.q[1] - s.q[0]).sin().abs();
-        o.singular = singular_ctrl || !g.within_limits(s.q) || sphi < self.config.gains.singular_sin;
+        o.singular =
+            singular_ctrl || !g.within_limits(s.q) || sphi < self.config.gains.singular_sin;
     }
 
     /// Advances the robot by `h` (s). See the module documentation for the order.
@@ -401,18 +424,23 @@ impl PulsrSystem {
                 saturated[1] |= self.actuators.saturated[1];
             }
             let tau = self.tau_applied;
-            let q0 = self.plant.state.q;
+            let JointState { q: q0, qd: qd0 } = self.plant.state;
             let (fb, fr) = self.plant.substep(tau, hs, |xb, vb| {
-                let f = if strap.attached { strap.force_on_robot(xb, vb, hand.pos, hand.vel) } else { [0.0; 2] };
+                let f = if strap.attached {
+                    strap.force_on_robot(xb, vb, hand.pos, hand.vel)
+                } else {
+                    [0.0; 2]
+                };
                 [f[0] + push[0], f[1] + push[1]]
             });
             let fs = [fb[0] - push[0], fb[1] - push[1]];
             impulse[0] += fs[0] * hs;
             impulse[1] += fs[1] * hs;
-            // energy ledger consistent with symplectic Euler: power terms times the
-            // joint displacement of the sub-step (q_new - q_old = hs qd_new)
-            let st = self.plant.state;
-            let dq = [st.q[0] - q0[0], st.q[1] - q0[1]];
+            // energy ledger: each generalised force times hs times the mean of the
+            // velocities before and after the sub-step, which is exactly the kinetic
+            // energy change of a symplectic Euler step at constant M
+            let qd1 = self.plant.state.qd;
+            let dq = [0.5 * hs * (qd0[0] + qd1[0]), 0.5 * hs * (qd0[1] + qd1[1])];
             let jac = self.config.robot.geometry.jacobian(q0);
             let jtf = pulsr_controllers::robot_model::mat_t_vec(&jac, fb);
             self.energy.motor_work += tau[0] * dq[0] + tau[1] * dq[1];
@@ -449,15 +477,30 @@ impl PulsrSystem {
     fn control(&mut self, t: f64, dt: f64, hand: HandState, inp: &StepInputs, hold: f64) {
         let ee = self.plant.end_effector();
         let strap = self.config.strap;
-        let f_true = if strap.attached { strap.force_on_robot(ee.x, ee.v, hand.pos, hand.vel) } else { [0.0; 2] };
-        let force = self.force_sensor.read([f_true[0] + inp.push[0], f_true[1] + inp.push[1]]);
+        let f_true = if strap.attached {
+            strap.force_on_robot(ee.x, ee.v, hand.pos, hand.vel)
+        } else {
+            [0.0; 2]
+        };
+        let force = self
+            .force_sensor
+            .read([f_true[0] + inp.push[0], f_true[1] + inp.push[1]]);
         let theta = self.encoder_angles();
         let omega = self.velocity.update(theta, dt);
         self.last_sample_time = t;
-        let input = ControllerInput { time: t, theta, omega, force, reference: inp.reference };
+        let input = ControllerInput {
+            time: t,
+            theta,
+            omega,
+            force,
+            reference: inp.reference,
+        };
         self.command = match &mut self.controller {
             Some(c) => c.update(&input, dt),
-            None => ControllerOutput { tau: inp.tau_external, fes: 0.0 },
+            None => ControllerOutput {
+                tau: inp.tau_external,
+                fes: 0.0,
+            },
         };
         self.command.fes = self.command.fes.clamp(0.0, 1.0);
         let held = self.config.control_period.max(hold);

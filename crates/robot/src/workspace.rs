@@ -18,11 +18,16 @@ pub const ELLIPSE_CENTRE: [f64; 2] = [-0.35, 0.45];
 
 /// Range of |AB| (m) and of theta2 - theta1 (rad) met on a closed path given by `points`;
 /// `Err` names the first point out of the workspace.
-pub fn path_margins(g: &Geometry, points: impl IntoIterator<Item = [f64; 2]>) -> Result<([f64; 2], [f64; 2]), String> {
+pub fn path_margins(
+    g: &Geometry,
+    points: impl IntoIterator<Item = [f64; 2]>,
+) -> Result<([f64; 2], [f64; 2]), String> {
     let mut r = [f64::INFINITY, 0.0];
     let mut phi = [f64::INFINITY, 0.0];
     for p in points {
-        let q = g.inverse(p).map_err(|e| format!("point ({:.3}, {:.3}): {e}", p[0], p[1]))?;
+        let q = g
+            .inverse(p)
+            .map_err(|e| format!("point ({:.3}, {:.3}): {e}", p[0], p[1]))?;
         let rr = (p[0] * p[0] + p[1] * p[1]).sqrt();
         r = [r[0].min(rr), r[1].max(rr)];
         let f = q[1] - q[0];
@@ -32,7 +37,12 @@ pub fn path_margins(g: &Geometry, points: impl IntoIterator<Item = [f64; 2]>) ->
 }
 
 /// Points of an axis-aligned ellipse (semi-axes `a` along x, `b` along y).
-pub fn ellipse_points(centre: [f64; 2], a: f64, b: f64, n: usize) -> impl Iterator<Item = [f64; 2]> {
+pub fn ellipse_points(
+    centre: [f64; 2],
+    a: f64,
+    b: f64,
+    n: usize,
+) -> impl Iterator<Item = [f64; 2]> {
     (0..n).map(move |k| {
         let t = std::f64::consts::TAU * k as f64 / n as f64;
         [centre[0] + a * t.cos(), centre[1] + b * t.sin()]
@@ -50,7 +60,10 @@ mod tests {
         for g in [Geometry::paper(), Geometry::paper_second()] {
             let (r, phi) = path_margins(&g, ellipse_points(ELLIPSE_CENTRE, a, b, 360)).unwrap();
             assert!(r[0] > 0.48 && r[1] < 0.67, "{r:?}");
-            assert!(phi[0] > 85f64.to_radians() && phi[1] < 130f64.to_radians(), "{phi:?}");
+            assert!(
+                phi[0] > 85f64.to_radians() && phi[1] < 130f64.to_radians(),
+                "{phi:?}"
+            );
         }
     }
 }

@@ -191,9 +191,9 @@ fn check_centre(c: [f64; 2]) -> Result<(), SpecError> {
 }
 
 impl PathSpec {
-    /// Check the parameters and precompute what evaluation needs.
-    pub fn build(&self) -> Result<Path, SpecError> {
-        let kind = match *self {
+    /// Check the parameters (cheap; no table is built).
+    pub fn check(&self) -> Result<(), SpecError> {
+        match *self {
             PathSpec::Ellipse(s) => {
                 check_centre(s.centre)?;
                 check_positive("semi_major", s.semi_major, "m")?;
@@ -205,25 +205,33 @@ impl PathSpec {
                 }
                 check_finite("orientation", s.orientation)?;
                 check_positive("period", s.period, "s")?;
-                check_phase(s.start_phase)?;
-                Kind::Ellipse(Ellipse::new(s.semi_major, s.eccentricity))
+                check_phase(s.start_phase)
             }
             PathSpec::Circle(s) => {
                 check_centre(s.centre)?;
                 check_positive("radius", s.radius, "m")?;
                 check_finite("orientation", s.orientation)?;
                 check_positive("period", s.period, "s")?;
-                check_phase(s.start_phase)?;
-                Kind::Circle
+                check_phase(s.start_phase)
             }
             PathSpec::Line(s) => {
                 check_centre(s.centre)?;
                 check_positive("length", s.length, "m")?;
                 check_finite("orientation", s.orientation)?;
                 check_positive("period", s.period, "s")?;
-                check_phase(s.start_phase)?;
-                Kind::Line
+                check_phase(s.start_phase)
             }
+        }
+    }
+
+    /// Check the parameters and precompute what evaluation needs (for the ellipse, a table of
+    /// 2049 nodes, about 0.5 ms).
+    pub fn build(&self) -> Result<Path, SpecError> {
+        self.check()?;
+        let kind = match *self {
+            PathSpec::Ellipse(s) => Kind::Ellipse(Ellipse::new(s.semi_major, s.eccentricity)),
+            PathSpec::Circle(_) => Kind::Circle,
+            PathSpec::Line(_) => Kind::Line,
         };
         let (orientation, period, start_phase, centre) = match *self {
             PathSpec::Ellipse(s) => (s.orientation, s.period, s.start_phase, s.centre),

@@ -168,6 +168,16 @@ impl PathIndex {
     /// the bounding box, but no smaller than the mean segment length (so a segment spans few
     /// cells); a degenerate (point-like) path gets one cell.
     pub fn new(path: Polyline) -> Self {
+        Self::build(path, None)
+    }
+
+    /// Builds the grid with cells of side `cell` (m); errors unless finite and > 0.
+    pub fn with_cell_size(path: Polyline, cell: f64) -> Result<Self> {
+        crate::error::check_positive("cell", cell)?;
+        Ok(Self::build(path, Some(cell)))
+    }
+
+    fn build(path: Polyline, cell: Option<f64>) -> Self {
         let nseg = path.segment_count();
         let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
         for v in path.vertices() {
@@ -181,7 +191,10 @@ impl PathIndex {
         // Area-based size uses the larger side squared for thin (line-like) paths, where the
         // bounding box area is near zero.
         let area = (w * h).max(w.max(h).powi(2) / nseg as f64);
-        let mut cell = (area / nseg as f64).sqrt().max(mean_seg);
+        let mut cell = cell.unwrap_or_else(|| {
+            let f: f64 = std::env::var("PATHCELL").ok().and_then(|v| v.parse().ok()).unwrap_or(1.0);
+            (area / nseg as f64).sqrt().max(mean_seg) * f
+        });
         if !(cell.is_finite() && cell > 0.0) {
             cell = 1.0;
         }

@@ -119,8 +119,8 @@ fn mean_sd(values: &[f64]) -> Option<(f64, f64)> {
     Summary::of(&finite(values)).ok().map(|s| (s.mean, s.sd))
 }
 
-/// Y axis top: above every value and every mean + sd, with headroom.
-fn y_top<'a>(all: impl Iterator<Item = &'a [f64]>) -> f64 {
+/// Y axis top: above every value and every mean + sd, with `headroom` (e.g. 1.12).
+fn y_top<'a>(all: impl Iterator<Item = &'a [f64]>, headroom: f64) -> f64 {
     let mut top = 0.0_f64;
     for v in all {
         if let Some((m, s)) = mean_sd(v) {
@@ -129,7 +129,7 @@ fn y_top<'a>(all: impl Iterator<Item = &'a [f64]>) -> f64 {
         top = top.max(finite(v).into_iter().fold(0.0, f64::max));
     }
     if top > 0.0 {
-        top * 1.12
+        top * headroom
     } else {
         1.0
     }
@@ -184,7 +184,7 @@ impl Figure for SpreadFigure {
 
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
         root.fill(&WHITE).map_err(plot_err)?;
-        let top = y_top(self.groups.iter().map(|g| g.values.as_slice()));
+        let top = y_top(self.groups.iter().map(|g| g.values.as_slice()), 1.12);
         let labels: Vec<String> = self.groups.iter().map(|g| g.label.clone()).collect();
         let mut chart = ChartBuilder::on(root)
             .caption(&self.title, ("sans-serif", 22))
@@ -223,6 +223,8 @@ impl Figure for GroupedBarFigure {
             self.series
                 .iter()
                 .flat_map(|s| s.values.iter().map(|v| v.as_slice())),
+            // Room for the legend above the bars.
+            1.3,
         );
         let mut chart = ChartBuilder::on(root)
             .caption(&self.title, ("sans-serif", 22))

@@ -11,7 +11,7 @@ use super::{plot_err, DrawResult, Figure, PALETTE};
 pub struct TrajectoryPanel {
     /// Panel title, e.g. the subject's name.
     pub title: String,
-    /// The planned path (m), drawn black; repeat the first point to close it.
+    /// The planned path (m), drawn wide in grey under the traces; repeat the first point to close it.
     pub reference: Vec<[f64; 2]>,
     /// The traced hand paths (m), one colour each.
     pub traces: Vec<Vec<[f64; 2]>>,
@@ -135,10 +135,23 @@ impl Figure for TrajectoryFigure {
                 .x_desc("x (mm)")
                 .y_desc("y (mm)")
                 .label_style(("sans-serif", 13))
+                .x_labels(6)
+                .y_labels(6)
+                .x_label_formatter(&|v| format!("{v:.0}"))
+                .y_label_formatter(&|v| format!("{v:.0}"))
                 .bold_line_style(BLACK.mix(0.1))
                 .light_line_style(TRANSPARENT)
                 .draw()
                 .map_err(plot_err)?;
+            // The planned path underneath, wide and grey, so the traces stay visible.
+            chart
+                .draw_series(LineSeries::new(
+                    panel.reference.iter().map(|p| (p[0] * 1e3, p[1] * 1e3)),
+                    BLACK.mix(0.45).stroke_width(3),
+                ))
+                .map_err(plot_err)?
+                .label("planned")
+                .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], BLACK.mix(0.45).stroke_width(3)));
             for (i, trace) in panel.traces.iter().enumerate() {
                 let colour = PALETTE[i % (PALETTE.len() - 1)].mix(0.75);
                 chart
@@ -148,14 +161,6 @@ impl Figure for TrajectoryFigure {
                     ))
                     .map_err(plot_err)?;
             }
-            chart
-                .draw_series(LineSeries::new(
-                    panel.reference.iter().map(|p| (p[0] * 1e3, p[1] * 1e3)),
-                    BLACK.stroke_width(2),
-                ))
-                .map_err(plot_err)?
-                .label("planned")
-                .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], BLACK.stroke_width(2)));
             if !panel.traces.is_empty() {
                 // A legend entry for the traces as a group.
                 chart

@@ -113,7 +113,9 @@ impl ModelDescription {
                             .attribute("value")
                             .and_then(|v| v.trim().parse::<i32>().ok())
                             .ok_or_else(|| {
-                                format!("enumeration type {name}: item {iname} has no integer value")
+                                format!(
+                                    "enumeration type {name}: item {iname} has no integer value"
+                                )
                             })?;
                         items.push((iname.to_string(), value));
                     }

@@ -79,8 +79,7 @@ type GetReal = unsafe extern "C" fn(Fmi2Component, *const u32, usize, *mut f64) 
 type SetReal = unsafe extern "C" fn(Fmi2Component, *const u32, usize, *const f64) -> Fmi2Status;
 type GetInt = unsafe extern "C" fn(Fmi2Component, *const u32, usize, *mut c_int) -> Fmi2Status;
 type SetInt = unsafe extern "C" fn(Fmi2Component, *const u32, usize, *const c_int) -> Fmi2Status;
-type GetStr =
-    unsafe extern "C" fn(Fmi2Component, *const u32, usize, *mut Fmi2String) -> Fmi2Status;
+type GetStr = unsafe extern "C" fn(Fmi2Component, *const u32, usize, *mut Fmi2String) -> Fmi2Status;
 type SetStr =
     unsafe extern "C" fn(Fmi2Component, *const u32, usize, *const Fmi2String) -> Fmi2Status;
 type GetState = unsafe extern "C" fn(Fmi2Component, *mut Fmi2FmuState) -> Fmi2Status;

@@ -50,8 +50,8 @@ impl Fmu {
             path: path.clone(),
             source,
         })?;
-        let mut archive = zip::ZipArchive::new(file)
-            .map_err(|e| fmu_err(format!("not a zip archive: {e}")))?;
+        let mut archive =
+            zip::ZipArchive::new(file).map_err(|e| fmu_err(format!("not a zip archive: {e}")))?;
         let dir = tempfile::Builder::new()
             .prefix("pulsr-fmu-")
             .tempdir()
@@ -101,7 +101,8 @@ impl Fmu {
             )));
         }
         // SAFETY: loading the FMU's binary is the point of an FMU importer.
-        let api = unsafe { Fmi2Api::load(&so) }.map_err(|e| fmu_err(format!("{}: {e}", so.display())))?;
+        let api =
+            unsafe { Fmi2Api::load(&so) }.map_err(|e| fmu_err(format!("{}: {e}", so.display())))?;
         // SAFETY: fmi2GetVersion returns a static NUL-terminated string.
         let version = unsafe {
             let p = (api.get_version)();
@@ -172,7 +173,11 @@ impl FmuUnit {
     }
 
     /// As [`FmuUnit::instantiate`], with options.
-    pub fn instantiate_with(fmu: &Arc<Fmu>, instance_name: &str, opts: &FmuOptions) -> Result<Self> {
+    pub fn instantiate_with(
+        fmu: &Arc<Fmu>,
+        instance_name: &str,
+        opts: &FmuOptions,
+    ) -> Result<Self> {
         let fail = |message: String| MasterError::unit(instance_name, "fmi2Instantiate", message);
         let c_name = CString::new(instance_name)
             .map_err(|_| fail("the instance name contains a NUL byte".into()))?;
@@ -229,7 +234,8 @@ impl FmuUnit {
         };
         if opts.logging {
             // SAFETY: valid component; zero categories means all.
-            let _ = unsafe { (fmu.api.set_debug_logging)(component, FMI2_TRUE, 0, std::ptr::null()) };
+            let _ =
+                unsafe { (fmu.api.set_debug_logging)(component, FMI2_TRUE, 0, std::ptr::null()) };
         }
         Ok(unit)
     }
@@ -330,7 +336,11 @@ impl Unit for FmuUnit {
                 FMI2_FALSE,
                 0.0,
                 t0,
-                if stop.is_some() { FMI2_TRUE } else { FMI2_FALSE },
+                if stop.is_some() {
+                    FMI2_TRUE
+                } else {
+                    FMI2_FALSE
+                },
                 stop.unwrap_or(0.0),
             )
         };

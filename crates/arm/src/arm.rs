@@ -1,0 +1,611 @@
+//! The virtual human: the musculoskeletal plant plus the neural controller, advanced in fixed
+//! internal steps (at most `max_step`, 1 ms by default).
+
+use crate::history::History;
+use crate::model::ArmModel;
+use crate::muscle::{self, MuscleConsts, V_MAX};
+use crate::rng::Rng;
+use crate::skeleton::{solve2, Marker};
+use crate::static_opt::StaticOptimizer;
+use crate::subject::SubjectParams;
+use serde::{Deserialize, Serialize};
+
+/// What the subject sees: the target point and its motion (table frame, m, m/s, m/s^2), given
+/// at time `t`.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct Target {
+    pub pos: [f64; 2],
+    pub vel: [f64; 2],
+    pub acc: [f64; 2],
+}
+
+impl Target {
+    /// The target extrapolated `dt` seconds ahead with constant acceleration.
+    #[inline]
+    pub fn ahead(&self, dt: f64) -> Target {
+        Target {
+            pos: [
+                self.pos[0] + dt * (self.vel[0] + 0.5 * dt * self.acc[0]),
+                self.pos[1] + dt * (self.vel[1] + 0.5 * dt * self.acc[1]),
+            ],
+            vel: [self.vel[0] + dt * self.acc[0], self.vel[1] + dt * self.acc[1]],
+            acc: self.acc,
+        }
+    }
+}
+
+// Layout of a sensed-history sample.
+const H_Q: usize = 0; // q0, q1, qd0, qd1
+const H_T: usize = 4; // target pos, vel, acc (6)
+const H_F: usize = 10; // interaction force (2)
+const H_W: usize = 12;
+
+/// Error building a virtual arm from bad settings: names the setting and what was expected.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SettingsError(pub String);
+
+impl std::fmt::Display for SettingsError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+impl std::error::Error for SettingsError {}
+
+/// Eq 8 (MODEL-DATA.md's form): reflex excitation from the delayed normalised fibre length
+/// `x` (L_CEopt) and velocity `v` (L_CEopt/s, > 0 stretching).
+#[inline]
+pub fn spastic_excitation(sp: &crate::subject::Spasticity, x: f64, v: f64) -> f64 {
+    let ll = sp.lambda_l;
+    let lv = sp.lambda_v * V_MAX;
+    sp.gain * (sp.w_slow * (x - ll).max(0.0) / ll + (1.0 - sp.w_slow) * (v - lv).max(0.0) / lv)
+}
+
+/// The complete virtual human.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct VirtualArm {
+    pub model: ArmModel,
+    pub subject: SubjectParams,
+    /// Largest internal step (s).
+    pub max_step: f64,
+    seed: u64,
+    // --- plant state
+    t: f64,
+    q: [f64; 2],
+    qd: [f64; 2],
+    /// Fibre lengths (L_CEopt), previous fibre lengths, activations, applied excitations.
+    x: Vec<f64>,
+    x_prev: Vec<f64>,
+    /// Fibre velocities (L_CEopt/s) over the last step.
+    vfib: Vec<f64>,
+    act: Vec<f64>,
+    exc: Vec<f64>,
+    /// Tendon forces (N).
+    force: Vec<f64>,
+    /// Contractile Fmax scale per muscle (eq 7).
+    fce_scale: Vec<f64>,
+    /// Cached activation decay factors for the excitation and step they were made with.
+    decay: Vec<f64>,
+    decay_u: Vec<f64>,
+    decay_h: f64,
+    // --- inputs
+    target: Target,
+    target_time: f64,
+    f_ext: [f64; 2],
+    fes: f64,
+    // --- neural controller state
+    next_tick: f64,
+    u_neural: Vec<f64>,
+    a_cmd: Vec<f64>,
+    /// Static optimisation's activations at the last tick (before synergy and noise).
+    a_so: Vec<f64>,
+    tick_phi: f64,
+    controller_on: bool,
+    noise: Vec<f64>,
+    rng: Rng,
+    so: StaticOptimizer,
+    cols: Vec<[f64; 2]>,
+    lb: Vec<f64>,
+    ub: Vec<f64>,
+    /// Slot of each muscle in the spastic group (usize::MAX if not spastic).
+    sp_slot: Vec<usize>,
+    sensed: History,
+    reflex: History,
+    scratch_h: Vec<f64>,
+    scratch_r: Vec<f64>,
+    // --- outputs
+    tau_req: [f64; 2],
+    shortfall: [f64; 2],
+    tau_muscle: [f64; 2],
+    so_iterations: u32,
+}
+
+fn check(v: f64, name: &str, lo: f64, hi: f64) -> Result<(), SettingsError> {
+    if v.is_finite() && v >= lo && v <= hi {
+        Ok(())
+    } else {
+        Err(SettingsError(format!("{name} must be in [{lo}, {hi}], got {v}")))
+    }
+}
+
+impl VirtualArm {
+    /// Build a subject from a model (its skeleton's `shoulder` is the shoulder position in the
+    /// table frame), the subject's parameters and a seed.
+    pub fn new(model: ArmModel, subject: SubjectParams, seed: u64) -> Result<VirtualArm, SettingsError> {
+        let c = &subject.controller;
+        check(c.control_interval, "control_interval (s)", 1e-4, 0.1)?;
+        check(c.sensory_delay, "sensory_delay (s)", 0.0, 0.5)?;
+        check(c.force_delay, "force_delay (s)", 0.0, 0.5)?;
+        check(c.feedback_frequency, "feedback_frequency (rad/s)", 0.0, 200.0)?;
+        check(c.feedback_damping, "feedback_damping", 0.0, 10.0)?;
+        check(c.activation_lead, "activation_lead (s)", 1e-4, 0.1)?;
+        check(c.force_feedback_gain, "force_feedback_gain", 0.0, 1.0)?;
+        check(c.load_mass, "load_mass (kg)", 0.0, 100.0)?;
+        check(c.load_damping, "load_damping (N s/m)", 0.0, 1e4)?;
+        check(c.load_model_error, "load_model_error", -0.99, 10.0)?;
+        check(c.limb_model_error, "limb_model_error", -0.99, 10.0)?;
+        let e = &subject.error;
+        check(e.noise_coefficient, "noise_coefficient", 0.0, 10.0)?;
+        check(e.noise_correlation_time, "noise_correlation_time (s)", 0.0, 10.0)?;
+        check(e.cocontraction, "cocontraction", 0.0, 1.0)?;
+        let im = &subject.impairment;
+        check(im.weakness_mu, "weakness_mu", 1e-4, 1.0)?;
+        let s = &im.spasticity;
+        check(s.gain, "spasticity_gain", 0.0, 100.0)?;
+        check(s.w_slow, "spasticity_w_slow", 0.0, 1.0)?;
+        check(s.lambda_l, "spasticity_lambda_l", 1e-3, 10.0)?;
+        check(s.lambda_v, "spasticity_lambda_v", 1e-4, 10.0)?;
+        check(s.reflex_delay, "reflex_delay (s)", 0.0, 0.5)?;
+        for (syn, n) in [(&im.flexion_synergy, "flexion_synergy"), (&im.extension_synergy, "extension_synergy")] {
+            check(syn.zeta, &format!("{n}_zeta"), 0.0, 100.0)?;
+            if !(syn.phi_min.is_finite() && syn.phi_max.is_finite() && syn.phi_min < syn.phi_max) {
+                return Err(SettingsError(format!("{n}: phi_min must be below phi_max, got {} and {}", syn.phi_min, syn.phi_max)));
+            }
+        }
+        let n = model.len();
+        let max_step = 1e-3;
+        let max_delay = c.sensory_delay.max(c.force_delay).max(s.reflex_delay);
+        // Capacity for the longest delay at steps down to 0.1 ms, plus margin.
+        let cap = ((max_delay / 1e-4).ceil() as usize + 8).max(64);
+        let mut sp_slot = vec![usize::MAX; n];
+        for (k, &i) in model.groups.spastic.iter().enumerate() {
+            sp_slot[i] = k;
+        }
+        let n_sp = model.groups.spastic.len();
+        let mut arm = VirtualArm {
+            subject,
+            max_step,
+            seed,
+            t: 0.0,
+            q: model.reference_posture,
+            qd: [0.0; 2],
+            x: vec![1.0; n],
+            x_prev: vec![1.0; n],
+            vfib: vec![0.0; n],
+            act: vec![0.0; n],
+            exc: vec![0.0; n],
+            force: vec![0.0; n],
+            fce_scale: vec![im.weakness_mu; n],
+            decay: vec![1.0; n],
+            decay_u: vec![-1.0; n],
+            decay_h: 0.0,
+            target: Target::default(),
+            target_time: 0.0,
+            f_ext: [0.0; 2],
+            fes: 0.0,
+            next_tick: 0.0,
+            u_neural: vec![0.0; n],
+            a_cmd: vec![0.0; n],
+            a_so: vec![0.0; n],
+            tick_phi: 0.0,
+            controller_on: true,
+            noise: vec![0.0; n],
+            rng: Rng::new(seed),
+            so: StaticOptimizer::default(),
+            cols: vec![[0.0; 2]; n],
+            lb: vec![0.0; n],
+            ub: vec![1.0; n],
+            sp_slot,
+            sensed: History::new(H_W, cap),
+            reflex: History::new(2 * n_sp, cap),
+            scratch_h: vec![0.0; H_W],
+            scratch_r: vec![0.0; 2 * n_sp],
+            tau_req: [0.0; 2],
+            shortfall: [0.0; 2],
+            tau_muscle: [0.0; 2],
+            so_iterations: 0,
+            model,
+        };
+        arm.set_posture(arm.q, [0.0; 2], &vec![0.0; n]);
+        Ok(arm)
+    }
+
+    /// Time (s).
+    pub fn time(&self) -> f64 {
+        self.t
+    }
+    /// Joint angles (rad) [shoulder, elbow].
+    pub fn q(&self) -> [f64; 2] {
+        self.q
+    }
+    /// Joint velocities (rad/s).
+    pub fn qd(&self) -> [f64; 2] {
+        self.qd
+    }
+    /// Hand position (m, table frame).
+    pub fn hand(&self) -> [f64; 2] {
+        self.model.skeleton.hand(self.q)
+    }
+    /// Hand velocity (m/s, table frame).
+    pub fn hand_velocity(&self) -> [f64; 2] {
+        self.model.skeleton.hand_velocity(self.q, self.qd)
+    }
+    /// Muscle activations.
+    pub fn activations(&self) -> &[f64] {
+        &self.act
+    }
+    /// Applied excitations over the last step.
+    pub fn excitations(&self) -> &[f64] {
+        &self.exc
+    }
+    /// The activations the controller last commanded (after synergy and noise).
+    pub fn commanded_activations(&self) -> &[f64] {
+        &self.a_cmd
+    }
+    /// The static optimisation's activations at the last control tick (before synergy and
+    /// noise), and the elbow angle (rad) at that tick.
+    pub fn so_activations(&self) -> (&[f64], f64) {
+        (&self.a_so, self.tick_phi)
+    }
+    /// Tendon forces (N).
+    pub fn forces(&self) -> &[f64] {
+        &self.force
+    }
+    /// Normalised fibre lengths (L_CEopt).
+    pub fn fibre_lengths(&self) -> &[f64] {
+        &self.x
+    }
+    /// The torque (N m) the controller last asked of the muscles (eq 6's inverse dynamics).
+    pub fn requested_torque(&self) -> [f64; 2] {
+        self.tau_req
+    }
+    /// The torque (N m) the muscles make now.
+    pub fn muscle_torque(&self) -> [f64; 2] {
+        self.tau_muscle
+    }
+    /// Requested minus achievable muscle torque (N m) at the last static optimisation.
+    pub fn shortfall(&self) -> [f64; 2] {
+        self.shortfall
+    }
+    /// Newton iterations of the last static optimisation.
+    pub fn so_iterations(&self) -> u32 {
+        self.so_iterations
+    }
+    /// The seed.
+    pub fn seed(&self) -> u64 {
+        self.seed
+    }
+
+    /// Set the inputs: the target (valid at the current time), the interaction force on the hand
+    /// (N, table frame) and the FES level (0..1, clipped) for the triceps.
+    pub fn set_inputs(&mut self, target: Target, force: [f64; 2], fes: f64) {
+        self.target = target;
+        self.target_time = self.t;
+        self.f_ext = force;
+        self.fes = if fes.is_finite() { fes.clamp(0.0, 1.0) } else { 0.0 };
+    }
+
+    /// Musculotendon lengths -> moment arms -> muscle torque at the current state.
+    fn update_muscle_torque(&mut self) {
+        let mut tau = [0.0; 2];
+        for (p, f) in self.model.paths.iter().zip(&self.force) {
+            let r = p.moment_arms(self.q);
+            tau[0] += r[0] * f;
+            tau[1] += r[1] * f;
+        }
+        self.tau_muscle = tau;
+    }
+
+    /// Put the arm at a posture with given joint velocities and activations, every fibre in
+    /// force balance at the fibre velocity the joint motion implies (rigid-tendon estimate).
+    pub fn set_posture(&mut self, q: [f64; 2], qd: [f64; 2], act: &[f64]) {
+        self.q = q;
+        self.qd = qd;
+        for i in 0..self.model.len() {
+            let c = &self.model.consts[i];
+            let p = &self.model.paths[i];
+            let r = p.moment_arms(q);
+            let ldot = -(r[0] * qd[0] + r[1] * qd[1]);
+            let a = act[i].clamp(0.0, 1.0);
+            let l = p.length(q);
+            let mut s = muscle::equilibrium_fibre_length(c, a, self.fce_scale[i], l, 0.0);
+            let (_, cosp, ..) = muscle::fibre_geometry(c, s.x);
+            let v = ldot / (c.lceopt * cosp);
+            if v != 0.0 {
+                s = muscle::equilibrium_fibre_length(c, a, self.fce_scale[i], l, v);
+            }
+            self.x[i] = s.x;
+            // Previous length consistent with the velocity at a 1 ms step (warm start only).
+            self.x_prev[i] = s.x - v * self.max_step;
+            self.vfib[i] = v;
+            self.act[i] = a;
+            self.exc[i] = a;
+            self.force[i] = s.force_n;
+        }
+        self.update_muscle_torque();
+    }
+
+    /// Start a trial at time `t0`: the hand on the target with the target's velocity, the
+    /// activations the controller wants there, histories filled with this state, the noise
+    /// drawn from its stationary distribution. (The FMU's exit_initialization.)
+    pub fn initialize(&mut self, t0: f64, target: Target, force: [f64; 2], fes: f64) {
+        let n = self.model.len();
+        self.t = t0;
+        self.rng = Rng::new(self.seed);
+        self.so.reset();
+        self.sensed.clear();
+        self.reflex.clear();
+        self.set_inputs(target, force, fes);
+        let sk = &self.model.skeleton;
+        let q = sk.ik_hand(target.pos);
+        let qd = solve2(&sk.jacobian(q), target.vel);
+        for v in self.noise.iter_mut() {
+            *v = 0.0;
+        }
+        self.set_posture(q, qd, &vec![self.subject.error.cocontraction; n]);
+        self.push_histories();
+        // Two passes: the first finds the wanted activations, the second starts from them.
+        self.control_tick();
+        let a0 = self.a_cmd.clone();
+        self.set_posture(q, qd, &a0);
+        self.sensed.clear();
+        self.reflex.clear();
+        self.push_histories();
+        for i in 0..n {
+            self.noise[i] = self.rng.normal();
+        }
+        self.decay_u.iter_mut().for_each(|v| *v = -1.0);
+        self.controller_on = true;
+        self.control_tick();
+        self.next_tick = t0 + self.subject.controller.control_interval;
+    }
+
+    fn push_histories(&mut self) {
+        let tg = self.target.ahead(self.t - self.target_time);
+        let h = &mut self.scratch_h;
+        h[H_Q] = self.q[0];
+        h[H_Q + 1] = self.q[1];
+        h[H_Q + 2] = self.qd[0];
+        h[H_Q + 3] = self.qd[1];
+        h[H_T..H_T + 2].copy_from_slice(&tg.pos);
+        h[H_T + 2..H_T + 4].copy_from_slice(&tg.vel);
+        h[H_T + 4..H_T + 6].copy_from_slice(&tg.acc);
+        h[H_F..H_F + 2].copy_from_slice(&self.f_ext);
+        self.sensed.push(self.t, &self.scratch_h);
+        let n_sp = self.model.groups.spastic.len();
+        if n_sp > 0 {
+            for (k, &i) in self.model.groups.spastic.iter().enumerate() {
+                self.scratch_r[k] = self.x[i];
+                self.scratch_r[n_sp + k] = self.vfib[i];
+            }
+            self.reflex.push(self.t, &self.scratch_r);
+        }
+    }
+
+    /// The internal model's force of the load on the hand (N) for a hand motion.
+    #[inline]
+    fn load_model(&self, vel: [f64; 2], acc: [f64; 2]) -> [f64; 2] {
+        let c = &self.subject.controller;
+        let k = 1.0 + c.load_model_error;
+        let (m, b) = (c.load_mass * k, c.load_damping * k);
+        [-(m * acc[0] + b * vel[0]), -(m * acc[1] + b * vel[1])]
+    }
+
+    /// One pass of the neural controller (the paper's pipeline): IK (eq 13), inverse dynamics
+    /// (eq 6) with delayed feedback and the internal load model, static optimisation, synergy,
+    /// noise, excitations by inverting activation dynamics.
+    fn control_tick(&mut self) {
+        let c = self.subject.controller;
+        let sk = self.model.skeleton;
+        let hand = [Marker::hand(&sk)];
+        // 1. Feed-forward: the target `activation_lead` ahead, by weighted IK (hand marker).
+        let tg = self.target.ahead(self.t - self.target_time + c.activation_lead);
+        let q_ff = sk.ik_weighted(&hand, &[tg.pos], &[1.0], self.q);
+        let j_ff = sk.jacobian(q_ff);
+        let qd_ff = solve2(&j_ff, tg.vel);
+        let jdqd = sk.jdot_qdot(q_ff, qd_ff);
+        let qdd_ff = solve2(&j_ff, [tg.acc[0] - jdqd[0], tg.acc[1] - jdqd[1]]);
+        // 2. Delayed feedback on the sensed error.
+        self.sensed.at(self.t - c.sensory_delay, &mut self.scratch_h);
+        let h = &self.scratch_h;
+        let q_s = [h[H_Q], h[H_Q + 1]];
+        let qd_s = [h[H_Q + 2], h[H_Q + 3]];
+        let q_d = sk.ik_weighted(&hand, &[[h[H_T], h[H_T + 1]]], &[1.0], q_s);
+        let qd_d = solve2(&sk.jacobian(q_d), [h[H_T + 2], h[H_T + 3]]);
+        let (kp, kd) = (c.feedback_frequency * c.feedback_frequency, 2.0 * c.feedback_damping * c.feedback_frequency);
+        let qdd = [
+            qdd_ff[0] + kp * (q_d[0] - q_s[0]) + kd * (qd_d[0] - qd_s[0]),
+            qdd_ff[1] + kp * (q_d[1] - q_s[1]) + kd * (qd_d[1] - qd_s[1]),
+        ];
+        // Interaction force the subject expects: internal load model now, corrected by the
+        // delayed error of that model.
+        let mut f_hat = self.load_model(tg.vel, tg.acc);
+        if c.force_feedback_gain > 0.0 {
+            self.sensed.at(self.t - c.force_delay, &mut self.scratch_h);
+            let h = &self.scratch_h;
+            let f_then = self.load_model([h[H_T + 2], h[H_T + 3]], [h[H_T + 4], h[H_T + 5]]);
+            f_hat[0] += c.force_feedback_gain * (h[H_F] - f_then[0]);
+            f_hat[1] += c.force_feedback_gain * (h[H_F + 1] - f_then[1]);
+        }
+        let k_limb = 1.0 + c.limb_model_error;
+        let id = sk.inverse_dynamics(q_ff, qd_ff, qdd);
+        let pas = sk.passive_moments(q_ff, qd_ff);
+        let fx = sk.hand_force_torques(q_ff, f_hat);
+        let tau = [k_limb * id[0] - pas[0] - fx[0], k_limb * id[1] - pas[1] - fx[1]];
+        self.tau_req = tau;
+        // 3. Static optimisation with each muscle's force-length-velocity at the current state.
+        let mut tau_pass = [0.0; 2];
+        let floor = self.subject.error.cocontraction;
+        for i in 0..self.model.len() {
+            let mc: &MuscleConsts = &self.model.consts[i];
+            let r = self.model.paths[i].moment_arms(self.q);
+            let (_, cosp, ..) = muscle::fibre_geometry(mc, self.x[i]);
+            let v = -(r[0] * self.qd[0] + r[1] * self.qd[1]) / (mc.lceopt * cosp);
+            let (fa, fp) = muscle::fibre_force_split(mc, self.fce_scale[i], self.x[i], v);
+            self.cols[i] = [r[0] * fa, r[1] * fa];
+            tau_pass[0] += r[0] * fp;
+            tau_pass[1] += r[1] * fp;
+            self.lb[i] = floor;
+            self.ub[i] = 1.0;
+        }
+        let res = self.so.solve(&self.cols, [tau[0] - tau_pass[0], tau[1] - tau_pass[1]], &self.lb, &self.ub, &mut self.a_cmd);
+        self.shortfall = res.shortfall;
+        self.so_iterations = res.iterations;
+        self.a_so.copy_from_slice(&self.a_cmd);
+        self.tick_phi = self.q[1];
+        // 4. Impairment of the neural command: abnormal synergies (eq 9).
+        self.apply_synergies();
+        // 5. Signal-dependent noise with a correlation time (OU process), clipped at 0 and 1.
+        let e = self.subject.error;
+        let rho = if e.noise_correlation_time > 0.0 { (-c.control_interval / e.noise_correlation_time).exp() } else { 0.0 };
+        let sig = (1.0 - rho * rho).sqrt();
+        for i in 0..self.model.len() {
+            self.noise[i] = rho * self.noise[i] + sig * self.rng.normal();
+            let a = (self.a_cmd[i] * (1.0 + e.noise_coefficient * self.noise[i])).clamp(0.0, 1.0);
+            self.a_cmd[i] = a;
+            // 6. Excitation reaching the wanted activation `activation_lead` ahead.
+            self.u_neural[i] = muscle::invert_activation(&self.model.consts[i], self.act[i], a, c.activation_lead);
+        }
+    }
+
+    fn apply_synergies(&mut self) {
+        let phi = self.q[1];
+        let im = self.subject.impairment;
+        let g = &self.model.groups;
+        for (syn, driver, recruited) in [
+            (im.flexion_synergy, &g.biceps, &g.flexion_synergy),
+            (im.extension_synergy, &g.triceps, &g.extension_synergy),
+        ] {
+            if syn.zeta <= 0.0 {
+                continue;
+            }
+            let s = syn.shape(phi);
+            if s <= 0.0 {
+                continue;
+            }
+            let am = driver.iter().map(|&i| self.a_cmd[i]).sum::<f64>() / driver.len() as f64;
+            for &i in recruited {
+                self.a_cmd[i] = (self.a_cmd[i] + syn.zeta * am * s).min(1.0);
+            }
+        }
+    }
+
+    /// Advance by `h` seconds (split into equal internal steps of at most `max_step`) with the
+    /// inputs held. Returns the number of internal steps.
+    pub fn step(&mut self, h: f64) -> usize {
+        if !(h > 0.0) {
+            return 0;
+        }
+        let n = ((h / self.max_step) - 1e-9).ceil().max(1.0) as usize;
+        let hs = h / n as f64;
+        for _ in 0..n {
+            self.internal_step(hs);
+        }
+        n
+    }
+
+    /// Relax the subject: the neural controller stops and its command drops to zero (reflexes
+    /// and FES still act). For passive-stretch and strength tests.
+    pub fn relax(&mut self) {
+        self.controller_on = false;
+        self.u_neural.iter_mut().for_each(|u| *u = 0.0);
+        self.a_cmd.iter_mut().for_each(|u| *u = 0.0);
+    }
+
+    /// Advance the muscles by `h` along a prescribed joint motion (the examiner moves the arm):
+    /// the joint angles become `q` (rad) with velocities `qd` at the end of the step.
+    pub fn step_prescribed(&mut self, q: [f64; 2], qd: [f64; 2], h: f64) {
+        self.muscle_step(h, Some((q, qd)));
+    }
+
+    fn internal_step(&mut self, h: f64) {
+        self.muscle_step(h, None);
+    }
+
+    fn muscle_step(&mut self, h: f64, prescribed: Option<([f64; 2], [f64; 2])>) {
+        let ci = self.subject.controller.control_interval;
+        if self.controller_on && self.t + 1e-9 >= self.next_tick {
+            self.control_tick();
+            while self.next_tick <= self.t + 1e-9 {
+                self.next_tick += ci;
+            }
+        }
+        let n = self.model.len();
+        // Excitation = neural command + stretch reflex (eq 8, delayed) + FES on the triceps.
+        let sp = self.subject.impairment.spasticity;
+        let n_sp = self.model.groups.spastic.len();
+        if sp.gain > 0.0 && n_sp > 0 {
+            self.reflex.at(self.t - sp.reflex_delay, &mut self.scratch_r);
+        }
+        if h != self.decay_h {
+            self.decay_h = h;
+            self.decay_u.iter_mut().for_each(|v| *v = -1.0);
+        }
+        for i in 0..n {
+            let mut u = self.u_neural[i];
+            let k = self.sp_slot[i];
+            if sp.gain > 0.0 && k != usize::MAX {
+                let (xl, vl) = (self.scratch_r[k], self.scratch_r[n_sp + k]);
+                u += spastic_excitation(&sp, xl, vl);
+            }
+            u = u.clamp(0.0, 1.0);
+            self.exc[i] = u;
+        }
+        if self.fes > 0.0 {
+            for &i in &self.model.groups.fes {
+                self.exc[i] = (self.exc[i] + self.fes).min(1.0);
+            }
+        }
+        // Activation: exact update with the excitation held.
+        for i in 0..n {
+            let u = self.exc[i];
+            if u != self.decay_u[i] {
+                let c = &self.model.consts[i];
+                self.decay[i] = (-(c.c1 * u + c.c2) * h).exp();
+                self.decay_u[i] = u;
+            }
+            self.act[i] = u + (self.act[i] - u) * self.decay[i];
+        }
+        if let Some((q, qd)) = prescribed {
+            self.q = q;
+            self.qd = qd;
+        } else {
+            // Skeleton: semi-implicit Euler under muscle, passive and interaction torques.
+            let sk = &self.model.skeleton;
+            let pas = sk.passive_moments(self.q, self.qd);
+            let fx = sk.hand_force_torques(self.q, self.f_ext);
+            let tau = [self.tau_muscle[0] + pas[0] + fx[0], self.tau_muscle[1] + pas[1] + fx[1]];
+            let qdd = sk.forward_dynamics(self.q, self.qd, tau);
+            self.qd = [self.qd[0] + h * qdd[0], self.qd[1] + h * qdd[1]];
+            self.q = [self.q[0] + h * self.qd[0], self.q[1] + h * self.qd[1]];
+        }
+        // Fibres: implicit Euler on the force balance at the new musculotendon lengths.
+        let mut tau_m = [0.0; 2];
+        for i in 0..n {
+            let c = &self.model.consts[i];
+            let p = &self.model.paths[i];
+            let l = p.length(self.q);
+            let guess = 2.0 * self.x[i] - self.x_prev[i];
+            let s = muscle::implicit_fibre_step(c, self.act[i], self.fce_scale[i], l, self.x[i], guess, h);
+            self.x_prev[i] = self.x[i];
+            self.vfib[i] = (s.x - self.x[i]) / h;
+            self.x[i] = s.x;
+            self.force[i] = s.force_n;
+            let r = p.moment_arms(self.q);
+            tau_m[0] += r[0] * s.force_n;
+            tau_m[1] += r[1] * s.force_n;
+        }
+        self.tau_muscle = tau_m;
+        self.t += h;
+        self.push_histories();
+    }
+}

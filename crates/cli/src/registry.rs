@@ -1,0 +1,11 @@
+//! The in-process twins of the FMUs, by model identifier, for `--in-process`.
+
+use pulsr_master::analytic::{Integrator, SpringMass};
+use pulsr_master::ModelRegistry;
+
+/// Every model the CLI can run without FMI.
+pub fn models() -> ModelRegistry {
+    ModelRegistry::new()
+        .with::<SpringMass>()
+        .with::<Integrator>()
+}

@@ -1,0 +1,78 @@
+//! modelDescription generation and the drift check.
+mod common;
+
+use common::*;
+use std::sync::Mutex;
+
+static ENV: Mutex<()> = Mutex::new(());
+
+#[test]
+fn description_has_the_required_parts() {
+    let x = fmi_export::xml::model_description::<Osc>();
+    for needle in [
+        r#"<fmiModelDescription fmiVersion="2.0" modelName="Damped oscillator""#,
+        r#"modelIdentifier="osc""#,
+        r#"canHandleVariableCommunicationStepSize="true""#,
+        r#"canGetAndSetFMUstate="true""#,
+        r#"canSerializeFMUstate="true""#,
+        r#"<Unit name="N.s/m">"#,
+        r#"<BaseUnit kg="1" s="-1"/>"#,
+        r#"<Unit name="m/s2">"#,
+        r#"<SimpleType name="FailMode">"#,
+        r#"<Item name="panic_in_step" value="3"/>"#,
+        r#"<DefaultExperiment startTime="0.0" stopTime="10.0" stepSize="0.01"/>"#,
+        r#"<String start="osc &amp; &lt;co&gt;"/>"#,
+        r#"<Enumeration declaredType="FailMode" start="1"/>"#,
+        r#"<Real unit="m/s2"/>"#,
+    ] {
+        assert!(x.contains(needle), "missing {needle}\n{x}");
+    }
+    // outputs x, v, a, steps are variables 7..=10; all are initial unknowns
+    let outputs = "    <Outputs>\n      <Unknown index=\"7\"/>\n      <Unknown index=\"8\"/>\n      <Unknown index=\"9\"/>\n      <Unknown index=\"10\"/>\n    </Outputs>";
+    assert!(x.contains(outputs), "{x}");
+    assert!(x.contains("<InitialUnknowns>\n      <Unknown index=\"7\"/>"));
+    // element order of the schema
+    let pos = |s: &str| x.find(s).unwrap();
+    assert!(pos("<CoSimulation") < pos("<UnitDefinitions>"));
+    assert!(pos("<UnitDefinitions>") < pos("<TypeDefinitions>"));
+    assert!(pos("<TypeDefinitions>") < pos("<LogCategories>"));
+    assert!(pos("<LogCategories>") < pos("<DefaultExperiment"));
+    assert!(pos("<DefaultExperiment") < pos("<ModelVariables>"));
+    assert!(pos("<ModelVariables>") < pos("<ModelStructure>"));
+}
+
+#[test]
+fn invalid_tables_are_reported() {
+    use fmi_export::{Causality, VarType, Variability, Variable};
+    let mut v = osc_variables();
+    v.push(Variable {
+        name: "x".into(),
+        value_reference: VR_M,
+        causality: Causality::Input,
+        variability: Variability::Continuous,
+        ty: VarType::Real { start: None, unit: None },
+        description: String::new(),
+    });
+    let p = fmi_export::xml::validate_table(&<Osc as fmi_export::Model>::info(), &v).unwrap_err();
+    let all = p.join("\n");
+    assert!(all.contains("'x' is used twice"), "{all}");
+    assert!(all.contains("value reference 1 is used twice"), "{all}");
+    assert!(all.contains("input 'x' needs a start value"), "{all}");
+}
+
+#[test]
+fn drift_check_fails_on_difference_and_blesses() {
+    let _g = ENV.lock().unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("osc.xml");
+    std::env::set_var("PULSR_BLESS", "1");
+    fmi_export::xml::check_model_description::<Osc>(&path);
+    std::env::remove_var("PULSR_BLESS");
+    assert_eq!(std::fs::read_to_string(&path).unwrap(), fmi_export::xml::model_description::<Osc>());
+    fmi_export::xml::check_model_description::<Osc>(&path); // identical: passes
+    let edited = std::fs::read_to_string(&path).unwrap().replace("valueReference=\"7\"", "valueReference=\"70\"");
+    std::fs::write(&path, edited).unwrap();
+    let r = std::panic::catch_unwind(|| fmi_export::xml::check_model_description::<Osc>(&path));
+    let msg = *r.unwrap_err().downcast::<String>().unwrap();
+    assert!(msg.contains("PULSR_BLESS=1") && msg.contains("valueReference=\"70\""), "{msg}");
+}

@@ -1,0 +1,407 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="arm" guid="{664ae0a3-7e6e-818c-acac-52fd6fb97dc1}" description="Virtual human: planar shoulder+elbow arm with 16 DAS3 muscles, the paper&apos;s neural controller and seven subjects" generationTool="pulsr fmi-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="arm" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
+  <UnitDefinitions>
+    <Unit name="N">
+      <BaseUnit kg="1" m="1" s="-2"/>
+    </Unit>
+    <Unit name="N.m">
+      <BaseUnit kg="1" m="2" s="-2"/>
+    </Unit>
+    <Unit name="N.s/m">
+      <BaseUnit kg="1" s="-1"/>
+    </Unit>
+    <Unit name="kg">
+      <BaseUnit kg="1"/>
+    </Unit>
+    <Unit name="m">
+      <BaseUnit m="1"/>
+    </Unit>
+    <Unit name="m/s">
+      <BaseUnit m="1" s="-1"/>
+    </Unit>
+    <Unit name="m/s2">
+      <BaseUnit m="1" s="-2"/>
+    </Unit>
+    <Unit name="rad">
+      <BaseUnit rad="1"/>
+    </Unit>
+    <Unit name="rad/s">
+      <BaseUnit s="-1" rad="1"/>
+    </Unit>
+    <Unit name="s">
+      <BaseUnit s="1"/>
+    </Unit>
+  </UnitDefinitions>
+  <TypeDefinitions>
+    <SimpleType name="Subject">
+      <Enumeration>
+        <Item name="unimpaired" value="1"/>
+        <Item name="weakness-mild" value="2"/>
+        <Item name="weakness-moderate" value="3"/>
+        <Item name="weakness-severe" value="4"/>
+        <Item name="spasticity" value="5"/>
+        <Item name="flexion-synergy" value="6"/>
+        <Item name="extension-synergy" value="7"/>
+      </Enumeration>
+    </SimpleType>
+  </TypeDefinitions>
+  <LogCategories>
+    <Category name="logStatusError" description="Errors; always logged, even with debug logging off"/>
+    <Category name="logStatusWarning" description="Warnings"/>
+    <Category name="logCalls" description="Every FMI call with its arguments"/>
+  </LogCategories>
+  <DefaultExperiment startTime="0.0" stopTime="10.0" stepSize="0.001"/>
+  <ModelVariables>
+    <ScalarVariable name="subject" valueReference="1" description="Virtual subject preset" causality="parameter" variability="fixed">
+      <Enumeration declaredType="Subject" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="seed" valueReference="2" description="Seed of every random draw (same seed, same trial)" causality="parameter" variability="fixed">
+      <Integer start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="model_file" valueReference="3" description="Arm model JSON file (absolute, or relative to the working directory or to the FMU resources); empty = the shipped das3_planar_arm.json" causality="parameter" variability="fixed">
+      <String start=""/>
+    </ScalarVariable>
+    <ScalarVariable name="shoulder_x" valueReference="10" description="Shoulder position x in the table frame (ellipse centre 0.40 m in front of it by default)" causality="parameter" variability="fixed">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="shoulder_y" valueReference="11" description="Shoulder position y in the table frame" causality="parameter" variability="fixed">
+      <Real unit="m" start="0.05"/>
+    </ScalarVariable>
+    <ScalarVariable name="control_interval" valueReference="12" description="Interval of the neural controller (IK, inverse dynamics, static optimisation)" causality="parameter" variability="fixed">
+      <Real unit="s" start="0.005"/>
+    </ScalarVariable>
+    <ScalarVariable name="sensory_delay" valueReference="13" description="Delay of the sensed tracking error" causality="parameter" variability="fixed">
+      <Real unit="s" start="0.03"/>
+    </ScalarVariable>
+    <ScalarVariable name="feedback_frequency" valueReference="14" description="Natural frequency of the delayed PD feedback; keep frequency x delay below about 0.4 rad" causality="parameter" variability="fixed">
+      <Real unit="rad/s" start="8.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="feedback_damping" valueReference="15" description="Damping ratio of the delayed PD feedback" causality="parameter" variability="fixed">
+      <Real start="1.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="activation_lead" valueReference="16" description="Look-ahead of the feed-forward and of the activation-dynamics inversion" causality="parameter" variability="fixed">
+      <Real unit="s" start="0.008"/>
+    </ScalarVariable>
+    <ScalarVariable name="force_delay" valueReference="17" description="Delay of the interaction-force feedback" causality="parameter" variability="fixed">
+      <Real unit="s" start="0.03"/>
+    </ScalarVariable>
+    <ScalarVariable name="force_feedback_gain" valueReference="18" description="Gain on the delayed error of the internal load model (0..1)" causality="parameter" variability="fixed">
+      <Real start="0.5"/>
+    </ScalarVariable>
+    <ScalarVariable name="load_mass" valueReference="19" description="Internal model of the load moved: mass (the paper&apos;s FML load)" causality="parameter" variability="fixed">
+      <Real unit="kg" start="1.5"/>
+    </ScalarVariable>
+    <ScalarVariable name="load_damping" valueReference="20" description="Internal model of the load moved: viscous damping" causality="parameter" variability="fixed">
+      <Real unit="N.s/m" start="30.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="load_model_error" valueReference="21" description="Relative error of the internal load model" causality="parameter" variability="fixed">
+      <Real start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="limb_model_error" valueReference="22" description="Relative error of the internal model of the arm&apos;s inertia" causality="parameter" variability="fixed">
+      <Real start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="noise_coefficient" valueReference="23" description="Signal-dependent noise coefficient (-1: subject preset)" causality="parameter" variability="fixed">
+      <Real start="-1.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="noise_correlation_time" valueReference="24" description="Correlation time of the motor noise (-1: subject preset)" causality="parameter" variability="fixed">
+      <Real unit="s" start="-1.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="cocontraction" valueReference="25" description="Baseline activation of every muscle (-1: subject preset)" causality="parameter" variability="fixed">
+      <Real start="-1.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="weakness_mu" valueReference="26" description="Eq 7 contractile force scale, 1 = healthy (-1: subject preset)" causality="parameter" variability="fixed">
+      <Real start="-1.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="spasticity_gain" valueReference="27" description="Eq 8 gain gamma on the elbow flexors, 0 = none (-1: subject preset)" causality="parameter" variability="fixed">
+      <Real start="-1.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="spasticity_w_slow" valueReference="28" description="Eq 8 slow-twitch weight wS (wF = 1 - wS)" causality="parameter" variability="fixed">
+      <Real start="0.5"/>
+    </ScalarVariable>
+    <ScalarVariable name="spasticity_lambda_l" valueReference="29" description="Eq 8 length threshold (in optimal fibre lengths)" causality="parameter" variability="fixed">
+      <Real start="1.1"/>
+    </ScalarVariable>
+    <ScalarVariable name="spasticity_lambda_v" valueReference="30" description="Eq 8 velocity threshold (fraction of Vmax = 10 L_CEopt/s)" causality="parameter" variability="fixed">
+      <Real start="0.01"/>
+    </ScalarVariable>
+    <ScalarVariable name="reflex_delay" valueReference="31" description="Stretch-reflex loop delay" causality="parameter" variability="fixed">
+      <Real unit="s" start="0.03"/>
+    </ScalarVariable>
+    <ScalarVariable name="flexion_synergy_zeta" valueReference="32" description="Eq 9 gain of the flexion synergy, 0 = none (-1: subject preset)" causality="parameter" variability="fixed">
+      <Real start="-1.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="extension_synergy_zeta" valueReference="33" description="Eq 9 gain of the extension synergy, 0 = none (-1: subject preset)" causality="parameter" variability="fixed">
+      <Real start="-1.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="synergy_phi_min" valueReference="34" description="Eq 9 lower elbow angle of the synergy window" causality="parameter" variability="fixed">
+      <Real unit="rad" start="0.6981317007977318"/>
+    </ScalarVariable>
+    <ScalarVariable name="synergy_phi_max" valueReference="35" description="Eq 9 upper elbow angle of the synergy window" causality="parameter" variability="fixed">
+      <Real unit="rad" start="2.6179938779914944"/>
+    </ScalarVariable>
+    <ScalarVariable name="target_x" valueReference="100" description="Target position x (table frame)" causality="input" variability="continuous">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="target_y" valueReference="101" description="Target position y" causality="input" variability="continuous">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="target_vx" valueReference="102" description="Target velocity x" causality="input" variability="continuous">
+      <Real unit="m/s" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="target_vy" valueReference="103" description="Target velocity y" causality="input" variability="continuous">
+      <Real unit="m/s" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="target_ax" valueReference="104" description="Target acceleration x" causality="input" variability="continuous">
+      <Real unit="m/s2" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="target_ay" valueReference="105" description="Target acceleration y" causality="input" variability="continuous">
+      <Real unit="m/s2" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="force_x" valueReference="106" description="Interaction force acting on the hand, x" causality="input" variability="continuous">
+      <Real unit="N" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="force_y" valueReference="107" description="Interaction force acting on the hand, y" causality="input" variability="continuous">
+      <Real unit="N" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="fes" valueReference="108" description="FES level on the triceps (0..1)" causality="input" variability="continuous">
+      <Real start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="hand_x" valueReference="200" description="Hand position x (table frame)" causality="output" variability="continuous">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="hand_y" valueReference="201" description="Hand position y" causality="output" variability="continuous">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="hand_vx" valueReference="202" description="Hand velocity x" causality="output" variability="continuous">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="hand_vy" valueReference="203" description="Hand velocity y" causality="output" variability="continuous">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="shoulder_angle" valueReference="204" description="Shoulder horizontal flexion angle (upper arm from +x, counter-clockwise)" causality="output" variability="continuous">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="elbow_angle" valueReference="205" description="Elbow flexion angle (0 = straight)" causality="output" variability="continuous">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="shoulder_velocity" valueReference="206" description="Shoulder angular velocity" causality="output" variability="continuous">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="elbow_velocity" valueReference="207" description="Elbow angular velocity" causality="output" variability="continuous">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="torque_requested_shoulder" valueReference="208" description="Shoulder torque the neural controller asked of the muscles" causality="output" variability="continuous">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="torque_requested_elbow" valueReference="209" description="Elbow torque the neural controller asked of the muscles" causality="output" variability="continuous">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="torque_muscle_shoulder" valueReference="210" description="Shoulder torque the muscles make" causality="output" variability="continuous">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="torque_muscle_elbow" valueReference="211" description="Elbow torque the muscles make" causality="output" variability="continuous">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="shortfall_shoulder" valueReference="212" description="Requested minus achievable shoulder muscle torque (static optimisation)" causality="output" variability="continuous">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="shortfall_elbow" valueReference="213" description="Requested minus achievable elbow muscle torque" causality="output" variability="continuous">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="activation_deltoid_scapular" valueReference="300" description="Activation of deltoid_scapular" causality="output" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="force_deltoid_scapular" valueReference="301" description="Tendon force of deltoid_scapular" causality="output" variability="continuous">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="activation_deltoid_clavicular" valueReference="302" description="Activation of deltoid_clavicular" causality="output" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="force_deltoid_clavicular" valueReference="303" description="Tendon force of deltoid_clavicular" causality="output" variability="continuous">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="activation_supraspinatus" valueReference="304" description="Activation of supraspinatus" causality="output" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="force_supraspinatus" valueReference="305" description="Tendon force of supraspinatus" causality="output" variability="continuous">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="activation_coracobrachialis" valueReference="306" description="Activation of coracobrachialis" causality="output" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="force_coracobrachialis" valueReference="307" description="Tendon force of coracobrachialis" causality="output" variability="continuous">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="activation_teres_major" valueReference="308" description="Activation of teres_major" causality="output" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="force_teres_major" valueReference="309" description="Tendon force of teres_major" causality="output" variability="continuous">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="activation_latissimus_dorsi" valueReference="310" description="Activation of latissimus_dorsi" causality="output" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="force_latissimus_dorsi" valueReference="311" description="Tendon force of latissimus_dorsi" causality="output" variability="continuous">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="activation_pectoralis_major_thoracic" valueReference="312" description="Activation of pectoralis_major_thoracic" causality="output" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="force_pectoralis_major_thoracic" valueReference="313" description="Tendon force of pectoralis_major_thoracic" causality="output" variability="continuous">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="activation_pectoralis_major_clavicular" valueReference="314" description="Activation of pectoralis_major_clavicular" causality="output" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="force_pectoralis_major_clavicular" valueReference="315" description="Tendon force of pectoralis_major_clavicular" causality="output" variability="continuous">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="activation_biceps_long" valueReference="316" description="Activation of biceps_long" causality="output" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="force_biceps_long" valueReference="317" description="Tendon force of biceps_long" causality="output" variability="continuous">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="activation_biceps_short" valueReference="318" description="Activation of biceps_short" causality="output" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="force_biceps_short" valueReference="319" description="Tendon force of biceps_short" causality="output" variability="continuous">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="activation_triceps_long" valueReference="320" description="Activation of triceps_long" causality="output" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="force_triceps_long" valueReference="321" description="Tendon force of triceps_long" causality="output" variability="continuous">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="activation_triceps_medial" valueReference="322" description="Activation of triceps_medial" causality="output" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="force_triceps_medial" valueReference="323" description="Tendon force of triceps_medial" causality="output" variability="continuous">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="activation_triceps_lateral" valueReference="324" description="Activation of triceps_lateral" causality="output" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="force_triceps_lateral" valueReference="325" description="Tendon force of triceps_lateral" causality="output" variability="continuous">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="activation_brachialis" valueReference="326" description="Activation of brachialis" causality="output" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="force_brachialis" valueReference="327" description="Tendon force of brachialis" causality="output" variability="continuous">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="activation_brachioradialis" valueReference="328" description="Activation of brachioradialis" causality="output" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="force_brachioradialis" valueReference="329" description="Tendon force of brachioradialis" causality="output" variability="continuous">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="activation_pronator_teres" valueReference="330" description="Activation of pronator_teres" causality="output" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="force_pronator_teres" valueReference="331" description="Tendon force of pronator_teres" causality="output" variability="continuous">
+      <Real unit="N"/>
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="39"/>
+      <Unknown index="40"/>
+      <Unknown index="41"/>
+      <Unknown index="42"/>
+      <Unknown index="43"/>
+      <Unknown index="44"/>
+      <Unknown index="45"/>
+      <Unknown index="46"/>
+      <Unknown index="47"/>
+      <Unknown index="48"/>
+      <Unknown index="49"/>
+      <Unknown index="50"/>
+      <Unknown index="51"/>
+      <Unknown index="52"/>
+      <Unknown index="53"/>
+      <Unknown index="54"/>
+      <Unknown index="55"/>
+      <Unknown index="56"/>
+      <Unknown index="57"/>
+      <Unknown index="58"/>
+      <Unknown index="59"/>
+      <Unknown index="60"/>
+      <Unknown index="61"/>
+      <Unknown index="62"/>
+      <Unknown index="63"/>
+      <Unknown index="64"/>
+      <Unknown index="65"/>
+      <Unknown index="66"/>
+      <Unknown index="67"/>
+      <Unknown index="68"/>
+      <Unknown index="69"/>
+      <Unknown index="70"/>
+      <Unknown index="71"/>
+      <Unknown index="72"/>
+      <Unknown index="73"/>
+      <Unknown index="74"/>
+      <Unknown index="75"/>
+      <Unknown index="76"/>
+      <Unknown index="77"/>
+      <Unknown index="78"/>
+      <Unknown index="79"/>
+      <Unknown index="80"/>
+      <Unknown index="81"/>
+      <Unknown index="82"/>
+      <Unknown index="83"/>
+      <Unknown index="84"/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="39"/>
+      <Unknown index="40"/>
+      <Unknown index="41"/>
+      <Unknown index="42"/>
+      <Unknown index="43"/>
+      <Unknown index="44"/>
+      <Unknown index="45"/>
+      <Unknown index="46"/>
+      <Unknown index="47"/>
+      <Unknown index="48"/>
+      <Unknown index="49"/>
+      <Unknown index="50"/>
+      <Unknown index="51"/>
+      <Unknown index="52"/>
+      <Unknown index="53"/>
+      <Unknown index="54"/>
+      <Unknown index="55"/>
+      <Unknown index="56"/>
+      <Unknown index="57"/>
+      <Unknown index="58"/>
+      <Unknown index="59"/>
+      <Unknown index="60"/>
+      <Unknown index="61"/>
+      <Unknown index="62"/>
+      <Unknown index="63"/>
+      <Unknown index="64"/>
+      <Unknown index="65"/>
+      <Unknown index="66"/>
+      <Unknown index="67"/>
+      <Unknown index="68"/>
+      <Unknown index="69"/>
+      <Unknown index="70"/>
+      <Unknown index="71"/>
+      <Unknown index="72"/>
+      <Unknown index="73"/>
+      <Unknown index="74"/>
+      <Unknown index="75"/>
+      <Unknown index="76"/>
+      <Unknown index="77"/>
+      <Unknown index="78"/>
+      <Unknown index="79"/>
+      <Unknown index="80"/>
+      <Unknown index="81"/>
+      <Unknown index="82"/>
+      <Unknown index="83"/>
+      <Unknown index="84"/>
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>

@@ -1,0 +1,126 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="trajectory" guid="{c19ac76f-bb54-8cdf-b438-070a6857e6bb}" description="Target path of the PULSR tracking task: the paper&apos;s ellipse (eccentricity 0.94) at constant speed along the arc, a circle, or an out-and-back line" generationTool="pulsr fmi-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="trajectory" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
+  <UnitDefinitions>
+    <Unit name="m">
+      <BaseUnit m="1"/>
+    </Unit>
+    <Unit name="m/s">
+      <BaseUnit m="1" s="-1"/>
+    </Unit>
+    <Unit name="m/s2">
+      <BaseUnit m="1" s="-2"/>
+    </Unit>
+    <Unit name="rad">
+      <BaseUnit rad="1"/>
+    </Unit>
+    <Unit name="s">
+      <BaseUnit s="1"/>
+    </Unit>
+  </UnitDefinitions>
+  <TypeDefinitions>
+    <SimpleType name="Shape">
+      <Enumeration>
+        <Item name="ellipse" value="1"/>
+        <Item name="circle" value="2"/>
+        <Item name="line" value="3"/>
+      </Enumeration>
+    </SimpleType>
+  </TypeDefinitions>
+  <LogCategories>
+    <Category name="logStatusError" description="Errors; always logged, even with debug logging off"/>
+    <Category name="logStatusWarning" description="Warnings"/>
+    <Category name="logCalls" description="Every FMI call with its arguments"/>
+  </LogCategories>
+  <DefaultExperiment startTime="0.0" stopTime="10.0" stepSize="0.001"/>
+  <ModelVariables>
+    <ScalarVariable name="shape" valueReference="1" description="path: ellipse and circle at constant speed along the arc, line out and back with a sinusoidal speed profile" causality="parameter" variability="fixed">
+      <Enumeration declaredType="Shape" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="centre_x" valueReference="2" description="centre of the path, table frame x" causality="parameter" variability="fixed">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="centre_y" valueReference="3" description="centre of the path, table frame y" causality="parameter" variability="fixed">
+      <Real unit="m" start="0.45"/>
+    </ScalarVariable>
+    <ScalarVariable name="semi_major" valueReference="4" description="ellipse: semi-major axis" causality="parameter" variability="fixed">
+      <Real unit="m" start="0.11"/>
+    </ScalarVariable>
+    <ScalarVariable name="eccentricity" valueReference="5" description="ellipse: eccentricity in [0, 0.999] (paper: 0.94)" causality="parameter" variability="fixed">
+      <Real start="0.94"/>
+    </ScalarVariable>
+    <ScalarVariable name="orientation" valueReference="6" description="angle from the table x axis of the major axis (ellipse), of the phase-0 point (circle), of the outward direction (line)" causality="parameter" variability="fixed">
+      <Real unit="rad" start="1.5707963267948966"/>
+    </ScalarVariable>
+    <ScalarVariable name="period" valueReference="7" description="time of one lap" causality="parameter" variability="fixed">
+      <Real unit="s" start="5.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="start_phase" valueReference="8" description="phase at the start time, in [0, 1)" causality="parameter" variability="fixed">
+      <Real start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="clockwise" valueReference="9" description="ellipse and circle: travel clockwise seen from above (default counterclockwise)" causality="parameter" variability="fixed">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <ScalarVariable name="radius" valueReference="10" description="circle: radius" causality="parameter" variability="fixed">
+      <Real unit="m" start="0.08"/>
+    </ScalarVariable>
+    <ScalarVariable name="line_length" valueReference="11" description="line: end-to-end length" causality="parameter" variability="fixed">
+      <Real unit="m" start="0.2"/>
+    </ScalarVariable>
+    <ScalarVariable name="lap_length" valueReference="12" description="distance travelled in one lap" causality="calculatedParameter" variability="fixed">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="target_x" valueReference="20" description="target position x, table frame" causality="output" variability="continuous">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="target_y" valueReference="21" description="target position y, table frame" causality="output" variability="continuous">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="target_vx" valueReference="22" description="target velocity x" causality="output" variability="continuous">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="target_vy" valueReference="23" description="target velocity y" causality="output" variability="continuous">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="target_ax" valueReference="24" description="target acceleration x" causality="output" variability="continuous">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="target_ay" valueReference="25" description="target acceleration y" causality="output" variability="continuous">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="phase" valueReference="26" description="fraction of the current lap, in [0, 1)" causality="output" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="lap" valueReference="27" description="number of laps completed" causality="output" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="target_speed" valueReference="28" description="target speed" causality="output" variability="continuous">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="13"/>
+      <Unknown index="14"/>
+      <Unknown index="15"/>
+      <Unknown index="16"/>
+      <Unknown index="17"/>
+      <Unknown index="18"/>
+      <Unknown index="19"/>
+      <Unknown index="20"/>
+      <Unknown index="21"/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="12"/>
+      <Unknown index="13"/>
+      <Unknown index="14"/>
+      <Unknown index="15"/>
+      <Unknown index="16"/>
+      <Unknown index="17"/>
+      <Unknown index="18"/>
+      <Unknown index="19"/>
+      <Unknown index="20"/>
+      <Unknown index="21"/>
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>
