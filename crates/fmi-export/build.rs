@@ -10,7 +10,14 @@ fn main() {
     let obj = out.join("pulsr_test_logger.o");
     let cc = std::env::var("CC").unwrap_or_else(|_| "cc".to_string());
     let status = Command::new(&cc)
-        .args(["-c", "-fPIC", "-O2", "-Wall", "tests/support/logger.c", "-o"])
+        .args([
+            "-c",
+            "-fPIC",
+            "-O2",
+            "-Wall",
+            "tests/support/logger.c",
+            "-o",
+        ])
         .arg(&obj)
         .status();
     match status {

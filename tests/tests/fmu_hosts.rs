@@ -64,5 +64,8 @@ fn packaged_fmus_pass_fmpy_and_libcosim() {
         out.status.success(),
         "scripts/check_fmus.py failed:\n{stdout}\n{stderr}"
     );
-    assert!(stdout.contains(&format!("check_fmus: {count} passed, 0 failed")), "{stdout}");
+    assert!(
+        stdout.contains(&format!("check_fmus: {count} passed, 0 failed")),
+        "{stdout}"
+    );
 }

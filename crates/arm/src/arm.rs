@@ -584,9 +584,7 @@ impl VirtualArm {
             let pas = sk.passive_moments(self.q, self.qd);
             let fx = sk.hand_force_torques(self.q, self.f_ext);
             let tau = [self.tau_muscle[0] + pas[0] + fx[0], self.tau_muscle[1] + pas[1] + fx[1]];
-            let qdd = sk.forward_dynamics(self.q, self.qd, tau);
-            self.qd = [self.qd[0] + h * qdd[0], self.qd[1] + h * qdd[1]];
-            self.q = [self.q[0] + h * self.qd[0], self.q[1] + h * self.qd[1]];
+            (self.q, self.qd) = sk.step_semi_implicit(self.q, self.qd, tau, h);
         }
         // Fibres: implicit Euler on the force balance at the new musculotendon lengths.
         let mut tau_m = [0.0; 2];

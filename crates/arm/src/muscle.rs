@@ -169,7 +169,7 @@ pub struct FibreSolve {
 }
 
 /// Newton tolerance on the fibre length (L_CEopt) and the iteration cap.
-pub const NEWTON_TOL: f64 = 1e-10;
+pub const NEWTON_TOL: f64 = 1e-9;
 pub const NEWTON_MAX: u32 = 8;
 
 /// Force-balance residual R(x) = fibre-side force along the tendon - tendon force (normalised)
@@ -191,6 +191,62 @@ fn residual(c: &MuscleConsts, a: f64, fce_scale: f64, l_mtu: f64, x: f64, v: f64
     (r, dr, f4)
 }
 
+/// Largest fibre length (L_CEopt) the solvers consider: far beyond any force-producing length.
+pub const MAX_FIBRE_LENGTH: f64 = 3.0;
+
+/// Safeguarded Newton on the force balance R(x) = 0 with v = (x - x_prev) * inv_h + v_fixed
+/// (`inv_h` = 1/h for implicit Euler, 0 for a given velocity `v_fixed`). R is negative for
+/// short fibres (taut tendon) and positive for long ones (parallel element); Newton steps that
+/// leave the bracket, or meet a non-increasing R (the descending force-length limb with a slack
+/// tendon), fall back to bisection, so the physical root is always found.
+#[inline]
+#[allow(clippy::too_many_arguments)]
+fn solve_balance(
+    c: &MuscleConsts,
+    a: f64,
+    fce_scale: f64,
+    l_mtu: f64,
+    x_prev: f64,
+    inv_h: f64,
+    v_fixed: f64,
+    x_guess: f64,
+    tol: f64,
+    max_it: u32,
+) -> FibreSolve {
+    let (mut lo, mut hi) = (min_fibre_length(c), MAX_FIBRE_LENGTH);
+    let mut x = x_guess.clamp(lo, hi);
+    let mut it = 0;
+    while it < max_it {
+        let v = (x - x_prev) * inv_h + v_fixed;
+        let (r, dr, _) = residual(c, a, fce_scale, l_mtu, x, v, inv_h);
+        it += 1;
+        if r < 0.0 {
+            lo = x;
+        } else {
+            hi = x;
+        }
+        if dr > 0.0 {
+            let step = r / dr;
+            if step.abs() < tol {
+                x -= step;
+                break;
+            }
+            let xn = x - step;
+            if xn > lo && xn < hi {
+                x = xn;
+                continue;
+            }
+        }
+        x = 0.5 * (lo + hi);
+        if hi - lo < tol {
+            break;
+        }
+    }
+    let (proj, ..) = fibre_geometry(c, x);
+    let (f, _) = see_force(c, l_mtu - proj - c.see_slack);
+    FibreSolve { x, force_n: f * c.fmax, iterations: it }
+}
+
 /// One implicit-Euler step of the fibre (DAS3 contraction dynamics): find the fibre length x at
 /// the end of the step for which tendon force = (CE + PE + damping) force along the tendon, with
 /// v = (x - x_prev)/h, activation `a` and musculotendon length `l_mtu` (m) at the end of the step.
@@ -206,47 +262,17 @@ pub fn implicit_fibre_step(
     x_guess: f64,
     h: f64,
 ) -> FibreSolve {
-    let inv_h = 1.0 / h;
-    let xmin = min_fibre_length(c);
-    let mut x = x_guess.max(xmin);
-    let mut it = 0;
-    while it < NEWTON_MAX {
-        let (r, dr, _) = residual(c, a, fce_scale, l_mtu, x, (x - x_prev) * inv_h, inv_h);
-        let dx = r / dr;
-        x = (x - dx).max(xmin);
-        it += 1;
-        if dx.abs() < NEWTON_TOL {
-            break;
-        }
-    }
-    let (proj, ..) = fibre_geometry(c, x);
-    let (f, _) = see_force(c, l_mtu - proj - c.see_slack);
-    FibreSolve { x, force_n: f * c.fmax, iterations: it }
+    solve_balance(c, a, fce_scale, l_mtu, x_prev, 1.0 / h, 0.0, x_guess, NEWTON_TOL, NEWTON_MAX)
 }
 
 /// Fibre length at which the muscle is in force balance with a given fibre velocity `v`
 /// (L_CEopt/s; 0 = isometric), activation `a` and musculotendon length `l_mtu` (m): used for
 /// initial states and isometric strength.
 pub fn equilibrium_fibre_length(c: &MuscleConsts, a: f64, fce_scale: f64, l_mtu: f64, v: f64) -> FibreSolve {
-    let xmin = min_fibre_length(c);
-    // Start from the rigid-tendon fibre length, then damped Newton (residual is increasing in x).
+    // Start from the rigid-tendon fibre length.
     let t = ((l_mtu - c.see_slack) / c.lceopt).max(0.0);
-    let mut x = (t * t + c.sin_p0_sq).sqrt().max(xmin);
-    let mut it = 0;
-    for _ in 0..60 {
-        let (r, dr, _) = residual(c, a, fce_scale, l_mtu, x, v, 0.0);
-        let mut dx = r / dr;
-        // Limit steps: the Gaussian makes the residual non-convex far from the solution.
-        dx = dx.clamp(-0.1, 0.1);
-        x = (x - dx).max(xmin);
-        it += 1;
-        if dx.abs() < 1e-12 {
-            break;
-        }
-    }
-    let (proj, ..) = fibre_geometry(c, x);
-    let (f, _) = see_force(c, l_mtu - proj - c.see_slack);
-    FibreSolve { x, force_n: f * c.fmax, iterations: it }
+    let x0 = (t * t + c.sin_p0_sq).sqrt();
+    solve_balance(c, a, fce_scale, l_mtu, 0.0, 0.0, v, x0, 1e-13, 200)
 }
 
 /// Force along the tendon (N) the fibre makes at length x, velocity v (L_CEopt/s), split into

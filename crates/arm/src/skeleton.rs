@@ -185,6 +185,15 @@ impl Skeleton {
         ]
     }
 
+    /// One semi-implicit (symplectic) Euler step of the free skeleton under applied torques
+    /// `tau` (N m): qd += h qdd(q, qd, tau); q += h qd. Returns the new (q, qd).
+    #[inline]
+    pub fn step_semi_implicit(&self, q: [f64; 2], qd: [f64; 2], tau: [f64; 2], h: f64) -> ([f64; 2], [f64; 2]) {
+        let qdd = self.forward_dynamics(q, qd, tau);
+        let qd = [qd[0] + h * qdd[0], qd[1] + h * qdd[1]];
+        ([q[0] + h * qd[0], q[1] + h * qd[1]], qd)
+    }
+
     /// Joint torques (N m) of a force (N, table frame) acting on the hand: J^T f.
     #[inline]
     pub fn hand_force_torques(&self, q: [f64; 2], f: [f64; 2]) -> [f64; 2] {

@@ -1,5 +1,6 @@
 //! The in-process twins of the FMUs, by model identifier, for `--in-process`.
 
+use pulsr_fmu_models::trajectory::TrajectoryFmu;
 use pulsr_master::analytic::{Integrator, SpringMass};
 use pulsr_master::ModelRegistry;
 
@@ -8,4 +9,5 @@ pub fn models() -> ModelRegistry {
     ModelRegistry::new()
         .with::<SpringMass>()
         .with::<Integrator>()
+        .with::<TrajectoryFmu>()
 }

@@ -224,12 +224,6 @@ pub(crate) fn jacobian_sc(g: &Geometry, s1: f64, c1: f64, s2: f64, c2: f64) -> M
     [[-g.l1 * s1, -g.l4 * s2], [g.l1 * c1, g.l4 * c2]]
 }
 
-/// Jacobian from precomputed sin/cos of theta1 and theta2 (for hot loops).
-#[inline]
-pub fn jacobian_sc_pub(g: &Geometry, s1: f64, c1: f64, s2: f64, c2: f64) -> Mat2 {
-    jacobian_sc(g, s1, c1, s2, c2)
-}
-
 #[inline]
 pub(crate) fn jacobian_dot_sc(
     g: &Geometry,
@@ -421,6 +415,24 @@ pub struct Kinematics {
 }
 
 impl RobotModel {
+    /// Position, velocity, Jacobian and phi terms at q, qd; `jdot_qd` is left at zero
+    /// (cheaper, for the plant's integrator, which does not need it).
+    #[inline]
+    pub fn kinematics_pos_vel(&self, q: [f64; 2], qd: [f64; 2]) -> Kinematics {
+        let g = &self.geometry;
+        let (s1, c1) = q[0].sin_cos();
+        let (s2, c2) = q[1].sin_cos();
+        let jac = jacobian_sc(g, s1, c1, s2, c2);
+        Kinematics {
+            x: [g.l1 * c1 + g.l4 * c2, g.l1 * s1 + g.l4 * s2],
+            v: mat_vec(&jac, qd),
+            jac,
+            jdot_qd: [0.0; 2],
+            cphi: c2 * c1 + s2 * s1,
+            sphi: s2 * c1 - c2 * s1,
+        }
+    }
+
     /// Kinematic quantities at q, qd.
     #[inline]
     pub fn kinematics(&self, q: [f64; 2], qd: [f64; 2]) -> Kinematics {

@@ -22,9 +22,7 @@
 
 use crate::ffi::fmi2Status::{fmi2Error, fmi2Fatal, fmi2OK};
 use crate::ffi::*;
-use crate::instance::{
-    category_index, category_names, emit, Instance, Kind, CAT_CALLS, CAT_ERROR,
-};
+use crate::instance::{category_index, category_names, emit, Instance, Kind, CAT_CALLS, CAT_ERROR};
 use crate::model::{InstantiateContext, Model};
 use crate::snapshot::{self, StateHandle};
 use crate::state::{mask, Phase};
@@ -71,9 +69,7 @@ unsafe fn call<M: Model>(
                     "{fname}: the model panicked ({}); this instance is now in the Fatal state",
                     panic_text(&*p)
                 );
-                let _ = catch_unwind(AssertUnwindSafe(|| {
-                    inst.log(fmi2Fatal, CAT_ERROR, &msg)
-                }));
+                let _ = catch_unwind(AssertUnwindSafe(|| inst.log(fmi2Fatal, CAT_ERROR, &msg)));
             }
             fmi2Fatal
         }
@@ -145,18 +141,39 @@ pub unsafe fn instantiate<M: Model>(
     }
     let cb = unsafe { *functions };
     let r = catch_unwind(AssertUnwindSafe(|| unsafe {
-        instantiate_inner::<M>(instance_name, fmu_type, fmu_guid, resource_location, &cb, logging_on)
+        instantiate_inner::<M>(
+            instance_name,
+            fmu_type,
+            fmu_guid,
+            resource_location,
+            &cb,
+            logging_on,
+        )
     }));
     match r {
         Ok(Ok(inst)) => Box::into_raw(Box::new(inst)) as fmi2Component,
         Ok(Err((name, msg))) => {
-            emit(cb.logger, cb.componentEnvironment, &name, fmi2Error, c"logStatusError", &msg);
+            emit(
+                cb.logger,
+                cb.componentEnvironment,
+                &name,
+                fmi2Error,
+                c"logStatusError",
+                &msg,
+            );
             std::ptr::null_mut()
         }
         Err(p) => {
             let msg = format!("fmi2Instantiate: the model panicked ({})", panic_text(&*p));
             let _ = catch_unwind(AssertUnwindSafe(|| {
-                emit(cb.logger, cb.componentEnvironment, c"?", fmi2Fatal, c"logStatusError", &msg)
+                emit(
+                    cb.logger,
+                    cb.componentEnvironment,
+                    c"?",
+                    fmi2Fatal,
+                    c"logStatusError",
+                    &msg,
+                )
             }));
             std::ptr::null_mut()
         }
@@ -189,10 +206,18 @@ unsafe fn instantiate_inner<M: Model>(
                 ),
             )
         }
-        t => return fail(&cname, format!("unknown fmuType {t} (expected 1, fmi2CoSimulation)")),
+        t => {
+            return fail(
+                &cname,
+                format!("unknown fmuType {t} (expected 1, fmi2CoSimulation)"),
+            )
+        }
     }
     if let Err(p) = crate::xml::validate_table(&M::info(), M::variables()) {
-        return fail(&cname, format!("the model's variable table is invalid: {}", p.join("; ")));
+        return fail(
+            &cname,
+            format!("the model's variable table is invalid: {}", p.join("; ")),
+        );
     }
     let guid = crate::guid::guid::<M>();
     match unsafe { c_str(fmu_guid) } {
@@ -216,7 +241,10 @@ unsafe fn instantiate_inner<M: Model>(
         },
         Some(Err(_)) => return fail(&cname, "the resource location is not UTF-8".into()),
     };
-    let ctx = InstantiateContext { instance_name: name, resources_dir };
+    let ctx = InstantiateContext {
+        instance_name: name,
+        resources_dir,
+    };
     let model = match M::instantiate(&ctx) {
         Ok(m) => m,
         Err(e) => return fail(&cname, format!("the model refused to instantiate: {e}")),
@@ -312,7 +340,9 @@ pub unsafe fn setup_experiment<M: Model>(
     unsafe {
         call::<M>(c, "fmi2SetupExperiment", mask::SETUP_EXPERIMENT, |inst| {
             if !start_time.is_finite() {
-                return inst.error(&format!("fmi2SetupExperiment: startTime must be finite, got {start_time}"));
+                return inst.error(&format!(
+                    "fmi2SetupExperiment: startTime must be finite, got {start_time}"
+                ));
             }
             let stop = (stop_time_defined != 0).then_some(stop_time);
             if let Some(s) = stop {
@@ -323,7 +353,11 @@ pub unsafe fn setup_experiment<M: Model>(
                 }
             }
             if inst.tracing() {
-                inst.log(fmi2OK, CAT_CALLS, &format!("fmi2SetupExperiment: startTime {start_time}, stopTime {stop:?}"));
+                inst.log(
+                    fmi2OK,
+                    CAT_CALLS,
+                    &format!("fmi2SetupExperiment: startTime {start_time}, stopTime {stop:?}"),
+                );
             }
             inst.start_time = start_time;
             inst.time = start_time;
@@ -410,7 +444,11 @@ pub unsafe fn reset<M: Model>(c: fmi2Component) -> fmi2Status {
                     inst.strings.clear();
                     fmi2OK
                 }
-                Err(e) => model_failed(inst, "fmi2Reset", &format!("the model refused to instantiate again: {e}")),
+                Err(e) => model_failed(
+                    inst,
+                    "fmi2Reset",
+                    &format!("the model refused to instantiate again: {e}"),
+                ),
             }
         })
     }
@@ -461,7 +499,8 @@ pub unsafe fn set_real<M: Model>(
                     return inst.error(&e);
                 }
                 if !v.is_finite() {
-                    let name = &M::variables()[inst.lookup.get(r).map_or(0, |m| m.index) as usize].name;
+                    let name =
+                        &M::variables()[inst.lookup.get(r).map_or(0, |m| m.index) as usize].name;
                     return inst.error(&format!(
                         "fmi2SetReal: value {v} for '{name}' (vr {r}) refused: not a finite number; the previous value is kept"
                     ));
@@ -632,7 +671,11 @@ pub unsafe fn set_string<M: Model>(
                 }
                 let s = match c_str(p) {
                     Some(Ok(s)) => s,
-                    _ => return inst.error(&format!("fmi2SetString: value for vr {r} is NULL or not UTF-8")),
+                    _ => {
+                        return inst.error(&format!(
+                            "fmi2SetString: value for vr {r} is NULL or not UTF-8"
+                        ))
+                    }
                 };
                 if let Err(e) = inst.model.set_string(r, s) {
                     return inst.error(&format!("fmi2SetString: {e}"));
@@ -663,7 +706,11 @@ pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate
                         h.saved.clone_from(&inst.saved());
                         h.bytes = None;
                     }
-                    None => return inst.error("fmi2GetFMUstate: *FMUstate is not NULL and not a state of this FMU"),
+                    None => {
+                        return inst.error(
+                            "fmi2GetFMUstate: *FMUstate is not NULL and not a state of this FMU",
+                        )
+                    }
                 }
             }
             fmi2OK
@@ -673,15 +720,18 @@ pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate
 
 pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
     unsafe {
-        call::<M>(c, "fmi2SetFMUstate", mask::FMU_STATE, |inst| {
-            match StateHandle::<M>::from_ptr(state) {
+        call::<M>(
+            c,
+            "fmi2SetFMUstate",
+            mask::FMU_STATE,
+            |inst| match StateHandle::<M>::from_ptr(state) {
                 Some(h) => {
                     inst.restore(&h.saved);
                     fmi2OK
                 }
                 None => inst.error("fmi2SetFMUstate: FMUstate is NULL or not a state of this FMU"),
-            }
-        })
+            },
+        )
     }
 }
 
@@ -713,7 +763,9 @@ pub unsafe fn serialized_fmu_state_size<M: Model>(
     unsafe {
         call::<M>(c, "fmi2SerializedFMUstateSize", mask::FMU_STATE, |inst| {
             let Some(h) = StateHandle::<M>::from_ptr(state) else {
-                return inst.error("fmi2SerializedFMUstateSize: FMUstate is NULL or not a state of this FMU");
+                return inst.error(
+                    "fmi2SerializedFMUstateSize: FMUstate is NULL or not a state of this FMU",
+                );
             };
             if size.is_null() {
                 return inst.error("fmi2SerializedFMUstateSize: size pointer is NULL");
@@ -739,7 +791,8 @@ pub unsafe fn serialize_fmu_state<M: Model>(
     unsafe {
         call::<M>(c, "fmi2SerializeFMUstate", mask::FMU_STATE, |inst| {
             let Some(h) = StateHandle::<M>::from_ptr(state) else {
-                return inst.error("fmi2SerializeFMUstate: FMUstate is NULL or not a state of this FMU");
+                return inst
+                    .error("fmi2SerializeFMUstate: FMUstate is NULL or not a state of this FMU");
             };
             if h.bytes.is_none() {
                 match snapshot::encode(&h.saved, inst.guid) {
@@ -804,9 +857,14 @@ pub unsafe fn get_directional_derivative<M: Model>(
     _dv_unknown: *mut f64,
 ) -> fmi2Status {
     unsafe {
-        call::<M>(c, "fmi2GetDirectionalDerivative", mask::DIRECTIONAL_DERIVATIVE, |inst| {
-            inst.error("fmi2GetDirectionalDerivative: not supported (providesDirectionalDerivative=\"false\")")
-        })
+        call::<M>(
+            c,
+            "fmi2GetDirectionalDerivative",
+            mask::DIRECTIONAL_DERIVATIVE,
+            |inst| {
+                inst.error("fmi2GetDirectionalDerivative: not supported (providesDirectionalDerivative=\"false\")")
+            },
+        )
     }
 }
 
@@ -818,9 +876,16 @@ pub unsafe fn set_real_input_derivatives<M: Model>(
     _value: *const f64,
 ) -> fmi2Status {
     unsafe {
-        call::<M>(c, "fmi2SetRealInputDerivatives", mask::SET_INPUT_DERIVATIVES, |inst| {
-            inst.error("fmi2SetRealInputDerivatives: not supported (canInterpolateInputs=\"false\")")
-        })
+        call::<M>(
+            c,
+            "fmi2SetRealInputDerivatives",
+            mask::SET_INPUT_DERIVATIVES,
+            |inst| {
+                inst.error(
+                    "fmi2SetRealInputDerivatives: not supported (canInterpolateInputs=\"false\")",
+                )
+            },
+        )
     }
 }
 
@@ -832,9 +897,16 @@ pub unsafe fn get_real_output_derivatives<M: Model>(
     _value: *mut f64,
 ) -> fmi2Status {
     unsafe {
-        call::<M>(c, "fmi2GetRealOutputDerivatives", mask::GET_OUTPUT_DERIVATIVES, |inst| {
-            inst.error("fmi2GetRealOutputDerivatives: not supported (maxOutputDerivativeOrder=\"0\")")
-        })
+        call::<M>(
+            c,
+            "fmi2GetRealOutputDerivatives",
+            mask::GET_OUTPUT_DERIVATIVES,
+            |inst| {
+                inst.error(
+                    "fmi2GetRealOutputDerivatives: not supported (maxOutputDerivativeOrder=\"0\")",
+                )
+            },
+        )
     }
 }
 
@@ -855,7 +927,9 @@ pub unsafe fn do_step<M: Model>(
     unsafe {
         call::<M>(c, "fmi2DoStep", mask::DO_STEP, |inst| {
             if !(h > 0.0 && h.is_finite()) {
-                return inst.error(&format!("fmi2DoStep: communicationStepSize must be > 0 and finite, got {h}"));
+                return inst.error(&format!(
+                    "fmi2DoStep: communicationStepSize must be > 0 and finite, got {h}"
+                ));
             }
             let tol = TIME_REL_TOL * inst.time.abs().max(h);
             if !current.is_finite() || (current - inst.time).abs() > tol {
@@ -872,7 +946,11 @@ pub unsafe fn do_step<M: Model>(
                 }
             }
             if inst.tracing() {
-                inst.log(fmi2OK, CAT_CALLS, &format!("fmi2DoStep: t = {current}, h = {h}"));
+                inst.log(
+                    fmi2OK,
+                    CAT_CALLS,
+                    &format!("fmi2DoStep: t = {current}, h = {h}"),
+                );
             }
             match inst.model.do_step(current, h) {
                 Ok(()) => {
@@ -901,7 +979,11 @@ fn status_kind_name(k: c_int) -> String {
     }
 }
 
-pub unsafe fn get_status<M: Model>(c: fmi2Component, kind: c_int, _value: *mut c_int) -> fmi2Status {
+pub unsafe fn get_status<M: Model>(
+    c: fmi2Component,
+    kind: c_int,
+    _value: *mut c_int,
+) -> fmi2Status {
     unsafe {
         call::<M>(c, "fmi2GetStatus", mask::STATUS, |inst| {
             inst.error(&format!(
@@ -913,11 +995,18 @@ pub unsafe fn get_status<M: Model>(c: fmi2Component, kind: c_int, _value: *mut c
 }
 
 /// `fmi2GetRealStatus`: `fmi2LastSuccessfulTime` is the FMU's current time.
-pub unsafe fn get_real_status<M: Model>(c: fmi2Component, kind: c_int, value: *mut f64) -> fmi2Status {
+pub unsafe fn get_real_status<M: Model>(
+    c: fmi2Component,
+    kind: c_int,
+    value: *mut f64,
+) -> fmi2Status {
     unsafe {
         call::<M>(c, "fmi2GetRealStatus", mask::STATUS, |inst| {
             if kind != fmi2LastSuccessfulTime {
-                return inst.error(&format!("fmi2GetRealStatus: {} not provided (only fmi2LastSuccessfulTime)", status_kind_name(kind)));
+                return inst.error(&format!(
+                    "fmi2GetRealStatus: {} not provided (only fmi2LastSuccessfulTime)",
+                    status_kind_name(kind)
+                ));
             }
             if value.is_null() {
                 return inst.error("fmi2GetRealStatus: value pointer is NULL");
@@ -928,21 +1017,35 @@ pub unsafe fn get_real_status<M: Model>(c: fmi2Component, kind: c_int, value: *m
     }
 }
 
-pub unsafe fn get_integer_status<M: Model>(c: fmi2Component, kind: c_int, _value: *mut c_int) -> fmi2Status {
+pub unsafe fn get_integer_status<M: Model>(
+    c: fmi2Component,
+    kind: c_int,
+    _value: *mut c_int,
+) -> fmi2Status {
     unsafe {
         call::<M>(c, "fmi2GetIntegerStatus", mask::STATUS, |inst| {
-            inst.error(&format!("fmi2GetIntegerStatus: {} not provided (no Integer status is defined by FMI 2.0)", status_kind_name(kind)))
+            inst.error(&format!(
+                "fmi2GetIntegerStatus: {} not provided (no Integer status is defined by FMI 2.0)",
+                status_kind_name(kind)
+            ))
         })
     }
 }
 
 /// `fmi2GetBooleanStatus`: `fmi2Terminated` is always false (the models never ask the master
 /// to stop).
-pub unsafe fn get_boolean_status<M: Model>(c: fmi2Component, kind: c_int, value: *mut fmi2Boolean) -> fmi2Status {
+pub unsafe fn get_boolean_status<M: Model>(
+    c: fmi2Component,
+    kind: c_int,
+    value: *mut fmi2Boolean,
+) -> fmi2Status {
     unsafe {
         call::<M>(c, "fmi2GetBooleanStatus", mask::STATUS, |inst| {
             if kind != fmi2Terminated {
-                return inst.error(&format!("fmi2GetBooleanStatus: {} not provided (only fmi2Terminated)", status_kind_name(kind)));
+                return inst.error(&format!(
+                    "fmi2GetBooleanStatus: {} not provided (only fmi2Terminated)",
+                    status_kind_name(kind)
+                ));
             }
             if value.is_null() {
                 return inst.error("fmi2GetBooleanStatus: value pointer is NULL");
@@ -953,10 +1056,17 @@ pub unsafe fn get_boolean_status<M: Model>(c: fmi2Component, kind: c_int, value:
     }
 }
 
-pub unsafe fn get_string_status<M: Model>(c: fmi2Component, kind: c_int, _value: *mut fmi2String) -> fmi2Status {
+pub unsafe fn get_string_status<M: Model>(
+    c: fmi2Component,
+    kind: c_int,
+    _value: *mut fmi2String,
+) -> fmi2Status {
     unsafe {
         call::<M>(c, "fmi2GetStringStatus", mask::STATUS, |inst| {
-            inst.error(&format!("fmi2GetStringStatus: {} not provided (no asynchronous step is ever pending)", status_kind_name(kind)))
+            inst.error(&format!(
+                "fmi2GetStringStatus: {} not provided (no asynchronous step is ever pending)",
+                status_kind_name(kind)
+            ))
         })
     }
 }

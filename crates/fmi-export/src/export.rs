@@ -46,7 +46,9 @@ macro_rules! export_fmu {
                 logging_on: fmi2Boolean,
             ) -> fmi2Component {
                 unsafe {
-                    abi::instantiate::<M>(name, fmu_type, guid, resources, functions, visible, logging_on)
+                    abi::instantiate::<M>(
+                        name, fmu_type, guid, resources, functions, visible, logging_on,
+                    )
                 }
             }
             #[no_mangle]
@@ -63,7 +65,14 @@ macro_rules! export_fmu {
                 stop_time: fmi2Real,
             ) -> fmi2Status {
                 unsafe {
-                    abi::setup_experiment::<M>(c, tolerance_defined, tolerance, start_time, stop_time_defined, stop_time)
+                    abi::setup_experiment::<M>(
+                        c,
+                        tolerance_defined,
+                        tolerance,
+                        start_time,
+                        stop_time_defined,
+                        stop_time,
+                    )
                 }
             }
             #[no_mangle]
@@ -84,79 +93,120 @@ macro_rules! export_fmu {
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetReal(
-                c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2Real,
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
+                nvr: usize,
+                value: *mut fmi2Real,
             ) -> fmi2Status {
                 unsafe { abi::get_real::<M>(c, vr, nvr, value) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetInteger(
-                c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2Integer,
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
+                nvr: usize,
+                value: *mut fmi2Integer,
             ) -> fmi2Status {
                 unsafe { abi::get_integer::<M>(c, vr, nvr, value) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetBoolean(
-                c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2Boolean,
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
+                nvr: usize,
+                value: *mut fmi2Boolean,
             ) -> fmi2Status {
                 unsafe { abi::get_boolean::<M>(c, vr, nvr, value) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetString(
-                c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2String,
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
+                nvr: usize,
+                value: *mut fmi2String,
             ) -> fmi2Status {
                 unsafe { abi::get_string::<M>(c, vr, nvr, value) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetReal(
-                c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Real,
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
+                nvr: usize,
+                value: *const fmi2Real,
             ) -> fmi2Status {
                 unsafe { abi::set_real::<M>(c, vr, nvr, value) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetInteger(
-                c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Integer,
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
+                nvr: usize,
+                value: *const fmi2Integer,
             ) -> fmi2Status {
                 unsafe { abi::set_integer::<M>(c, vr, nvr, value) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetBoolean(
-                c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Boolean,
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
+                nvr: usize,
+                value: *const fmi2Boolean,
             ) -> fmi2Status {
                 unsafe { abi::set_boolean::<M>(c, vr, nvr, value) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetString(
-                c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2String,
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
+                nvr: usize,
+                value: *const fmi2String,
             ) -> fmi2Status {
                 unsafe { abi::set_string::<M>(c, vr, nvr, value) }
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetFMUstate(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
+            pub unsafe extern "C" fn fmi2GetFMUstate(
+                c: fmi2Component,
+                state: *mut fmi2FMUstate,
+            ) -> fmi2Status {
                 unsafe { abi::get_fmu_state::<M>(c, state) }
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
+            pub unsafe extern "C" fn fmi2SetFMUstate(
+                c: fmi2Component,
+                state: fmi2FMUstate,
+            ) -> fmi2Status {
                 unsafe { abi::set_fmu_state::<M>(c, state) }
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2FreeFMUstate(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
+            pub unsafe extern "C" fn fmi2FreeFMUstate(
+                c: fmi2Component,
+                state: *mut fmi2FMUstate,
+            ) -> fmi2Status {
                 unsafe { abi::free_fmu_state::<M>(c, state) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
-                c: fmi2Component, state: fmi2FMUstate, size: *mut usize,
+                c: fmi2Component,
+                state: fmi2FMUstate,
+                size: *mut usize,
             ) -> fmi2Status {
                 unsafe { abi::serialized_fmu_state_size::<M>(c, state, size) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SerializeFMUstate(
-                c: fmi2Component, state: fmi2FMUstate, bytes: *mut fmi2Byte, size: usize,
+                c: fmi2Component,
+                state: fmi2FMUstate,
+                bytes: *mut fmi2Byte,
+                size: usize,
             ) -> fmi2Status {
                 unsafe { abi::serialize_fmu_state::<M>(c, state, bytes, size) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
-                c: fmi2Component, bytes: *const fmi2Byte, size: usize, state: *mut fmi2FMUstate,
+                c: fmi2Component,
+                bytes: *const fmi2Byte,
+                size: usize,
+                state: *mut fmi2FMUstate,
             ) -> fmi2Status {
                 unsafe { abi::deserialize_fmu_state::<M>(c, bytes, size, state) }
             }
@@ -171,24 +221,37 @@ macro_rules! export_fmu {
                 dv_unknown: *mut fmi2Real,
             ) -> fmi2Status {
                 unsafe {
-                    abi::get_directional_derivative::<M>(c, v_unknown, n_unknown, v_known, n_known, dv_known, dv_unknown)
+                    abi::get_directional_derivative::<M>(
+                        c, v_unknown, n_unknown, v_known, n_known, dv_known, dv_unknown,
+                    )
                 }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
-                c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, order: *const fmi2Integer, value: *const fmi2Real,
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
+                nvr: usize,
+                order: *const fmi2Integer,
+                value: *const fmi2Real,
             ) -> fmi2Status {
                 unsafe { abi::set_real_input_derivatives::<M>(c, vr, nvr, order, value) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
-                c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, order: *const fmi2Integer, value: *mut fmi2Real,
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
+                nvr: usize,
+                order: *const fmi2Integer,
+                value: *mut fmi2Real,
             ) -> fmi2Status {
                 unsafe { abi::get_real_output_derivatives::<M>(c, vr, nvr, order, value) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2DoStep(
-                c: fmi2Component, current: fmi2Real, h: fmi2Real, no_set_prior: fmi2Boolean,
+                c: fmi2Component,
+                current: fmi2Real,
+                h: fmi2Real,
+                no_set_prior: fmi2Boolean,
             ) -> fmi2Status {
                 unsafe { abi::do_step::<M>(c, current, h, no_set_prior) }
             }
@@ -197,23 +260,43 @@ macro_rules! export_fmu {
                 unsafe { abi::cancel_step::<M>(c) }
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetStatus(c: fmi2Component, kind: c_int, value: *mut c_int) -> fmi2Status {
+            pub unsafe extern "C" fn fmi2GetStatus(
+                c: fmi2Component,
+                kind: c_int,
+                value: *mut c_int,
+            ) -> fmi2Status {
                 unsafe { abi::get_status::<M>(c, kind, value) }
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetRealStatus(c: fmi2Component, kind: c_int, value: *mut fmi2Real) -> fmi2Status {
+            pub unsafe extern "C" fn fmi2GetRealStatus(
+                c: fmi2Component,
+                kind: c_int,
+                value: *mut fmi2Real,
+            ) -> fmi2Status {
                 unsafe { abi::get_real_status::<M>(c, kind, value) }
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetIntegerStatus(c: fmi2Component, kind: c_int, value: *mut fmi2Integer) -> fmi2Status {
+            pub unsafe extern "C" fn fmi2GetIntegerStatus(
+                c: fmi2Component,
+                kind: c_int,
+                value: *mut fmi2Integer,
+            ) -> fmi2Status {
                 unsafe { abi::get_integer_status::<M>(c, kind, value) }
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetBooleanStatus(c: fmi2Component, kind: c_int, value: *mut fmi2Boolean) -> fmi2Status {
+            pub unsafe extern "C" fn fmi2GetBooleanStatus(
+                c: fmi2Component,
+                kind: c_int,
+                value: *mut fmi2Boolean,
+            ) -> fmi2Status {
                 unsafe { abi::get_boolean_status::<M>(c, kind, value) }
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetStringStatus(c: fmi2Component, kind: c_int, value: *mut fmi2String) -> fmi2Status {
+            pub unsafe extern "C" fn fmi2GetStringStatus(
+                c: fmi2Component,
+                kind: c_int,
+                value: *mut fmi2String,
+            ) -> fmi2Status {
                 unsafe { abi::get_string_status::<M>(c, kind, value) }
             }
         };

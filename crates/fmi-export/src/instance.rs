@@ -98,7 +98,11 @@ impl VarLookup {
                 .collect();
             sorted.sort_unstable();
         }
-        VarLookup { meta, dense, sorted }
+        VarLookup {
+            meta,
+            dense,
+            sorted,
+        }
     }
 
     #[inline]
@@ -265,7 +269,10 @@ impl<M: Model> Instance<M> {
     /// Metadata of `vr` for reading through the `api` functions ("Real", "Integer", ...).
     #[inline]
     pub fn readable(&self, fname: &str, vr: u32, api: Kind) -> Result<VarMeta, String> {
-        let m = *self.lookup.get(vr).ok_or_else(|| format!("{fname}: unknown value reference {vr}"))?;
+        let m = *self
+            .lookup
+            .get(vr)
+            .ok_or_else(|| format!("{fname}: unknown value reference {vr}"))?;
         if m.kind.api_name() != api.api_name() {
             return Err(format!(
                 "{fname}: value reference {vr} ('{}') is a {} variable, not a {}",

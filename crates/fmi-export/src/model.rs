@@ -41,9 +41,15 @@ pub enum VarType {
         /// SI unit string written to the XML (e.g. "m", "N", "rad/s"); `None` for dimensionless.
         unit: Option<&'static str>,
     },
-    Integer { start: Option<i32> },
-    Boolean { start: Option<bool> },
-    String { start: Option<String> },
+    Integer {
+        start: Option<i32>,
+    },
+    Boolean {
+        start: Option<bool>,
+    },
+    String {
+        start: Option<String>,
+    },
     Enumeration {
         type_name: &'static str,
         /// Item names, value = index + 1.

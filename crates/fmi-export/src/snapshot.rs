@@ -37,7 +37,11 @@ pub(crate) struct StateHandle<M: Model> {
 
 impl<M: Model> StateHandle<M> {
     pub fn new(saved: Saved<M>) -> Self {
-        StateHandle { magic: STATE_MAGIC, saved, bytes: None }
+        StateHandle {
+            magic: STATE_MAGIC,
+            saved,
+            bytes: None,
+        }
     }
 
     /// # Safety
@@ -80,9 +84,16 @@ struct Reader<'a> {
 
 impl<'a> Reader<'a> {
     fn take(&mut self, n: usize, what: &str) -> Result<&'a [u8], String> {
-        let end = self.at.checked_add(n).filter(|&e| e <= self.b.len()).ok_or_else(|| {
-            format!("serialised FMU state is truncated (reading {what} at byte {})", self.at)
-        })?;
+        let end = self
+            .at
+            .checked_add(n)
+            .filter(|&e| e <= self.b.len())
+            .ok_or_else(|| {
+                format!(
+                    "serialised FMU state is truncated (reading {what} at byte {})",
+                    self.at
+                )
+            })?;
         let s = &self.b[self.at..end];
         self.at = end;
         Ok(s)
@@ -91,10 +102,14 @@ impl<'a> Reader<'a> {
         Ok(self.take(1, what)?[0])
     }
     fn u32(&mut self, what: &str) -> Result<u32, String> {
-        Ok(u32::from_le_bytes(self.take(4, what)?.try_into().unwrap_or_default()))
+        Ok(u32::from_le_bytes(
+            self.take(4, what)?.try_into().unwrap_or_default(),
+        ))
     }
     fn u64(&mut self, what: &str) -> Result<u64, String> {
-        Ok(u64::from_le_bytes(self.take(8, what)?.try_into().unwrap_or_default()))
+        Ok(u64::from_le_bytes(
+            self.take(8, what)?.try_into().unwrap_or_default(),
+        ))
     }
     fn f64(&mut self, what: &str) -> Result<f64, String> {
         Ok(f64::from_bits(self.u64(what)?))
@@ -150,7 +165,10 @@ pub(crate) fn decode<M: Model>(bytes: &[u8], guid: &str) -> Result<Saved<M>, Str
     let (model, rest): (M, &[u8]) = postcard::take_from_bytes(payload)
         .map_err(|e| format!("cannot decode the model state: {e}"))?;
     if !rest.is_empty() {
-        return Err(format!("model state payload has {} trailing bytes", rest.len()));
+        return Err(format!(
+            "model state payload has {} trailing bytes",
+            rest.len()
+        ));
     }
     Ok(Saved {
         phase,

@@ -15,9 +15,9 @@ pub fn resource_path(uri: &str) -> Result<PathBuf, String> {
     let rest = if let Some(r) = strip_prefix_ci(uri, "file:") {
         if let Some(after) = r.strip_prefix("//") {
             // authority present: "" (file:///p) or "localhost" (file://localhost/p)
-            let slash = after.find('/').ok_or_else(|| {
-                format!("resource location '{uri}' has an authority but no path")
-            })?;
+            let slash = after
+                .find('/')
+                .ok_or_else(|| format!("resource location '{uri}' has an authority but no path"))?;
             let host = &after[..slash];
             if !(host.is_empty() || host.eq_ignore_ascii_case("localhost")) {
                 return Err(format!(
@@ -36,9 +36,7 @@ pub fn resource_path(uri: &str) -> Result<PathBuf, String> {
         ));
     };
     if !rest.starts_with('/') {
-        return Err(format!(
-            "resource location '{uri}' is not an absolute path"
-        ));
+        return Err(format!("resource location '{uri}' is not an absolute path"));
     }
     let bytes = percent_decode(rest).map_err(|e| format!("resource location '{uri}': {e}"))?;
     let mut p = PathBuf::from(OsString::from_vec(bytes));
@@ -73,7 +71,10 @@ pub fn percent_decode(s: &str) -> Result<Vec<u8>, String> {
     while i < b.len() {
         if b[i] == b'%' {
             let hex = |c: u8| (c as char).to_digit(16);
-            match (b.get(i + 1).copied().and_then(hex), b.get(i + 2).copied().and_then(hex)) {
+            match (
+                b.get(i + 1).copied().and_then(hex),
+                b.get(i + 2).copied().and_then(hex),
+            ) {
                 (Some(h), Some(l)) => {
                     out.push((h * 16 + l) as u8);
                     i += 3;

@@ -12,7 +12,10 @@ use std::path::Path;
 
 /// Log categories every FMU of this layer declares (see `fmi2SetDebugLogging`).
 pub const LOG_CATEGORIES: &[(&str, &str)] = &[
-    ("logStatusError", "Errors; always logged, even with debug logging off"),
+    (
+        "logStatusError",
+        "Errors; always logged, even with debug logging off",
+    ),
     ("logStatusWarning", "Warnings"),
     ("logCalls", "Every FMI call with its arguments"),
 ];
@@ -92,7 +95,9 @@ pub fn validate_table(info: &ModelInfo, vars: &[Variable]) -> Result<(), Vec<Str
             .model_identifier
             .chars()
             .all(|c| c.is_ascii_alphanumeric() || c == '_')
-        || info.model_identifier.starts_with(|c: char| c.is_ascii_digit())
+        || info
+            .model_identifier
+            .starts_with(|c: char| c.is_ascii_digit())
     {
         p.push(format!(
             "modelIdentifier '{}' must be a C identifier",
@@ -108,13 +113,19 @@ pub fn validate_table(info: &ModelInfo, vars: &[Variable]) -> Result<(), Vec<Str
     for v in vars {
         let n = &v.name;
         if n.is_empty() {
-            p.push(format!("variable with value reference {} has an empty name", v.value_reference));
+            p.push(format!(
+                "variable with value reference {} has an empty name",
+                v.value_reference
+            ));
         }
         if !names.insert(n.as_str()) {
             p.push(format!("variable name '{n}' is used twice"));
         }
         if !vrs.insert(v.value_reference) {
-            p.push(format!("value reference {} is used twice (again by '{n}')", v.value_reference));
+            p.push(format!(
+                "value reference {} is used twice (again by '{n}')",
+                v.value_reference
+            ));
         }
         let has_start = start_of(&v.ty).is_some();
         let is_real = matches!(v.ty, VarType::Real { .. });
@@ -131,7 +142,9 @@ pub fn validate_table(info: &ModelInfo, vars: &[Variable]) -> Result<(), Vec<Str
             }
             C::CalculatedParameter => {
                 if !matches!(v.variability, V::Fixed | V::Tunable) {
-                    p.push(format!("calculated parameter '{n}' must be fixed or tunable"));
+                    p.push(format!(
+                        "calculated parameter '{n}' must be fixed or tunable"
+                    ));
                 }
             }
             C::Input => {
@@ -168,9 +181,15 @@ pub fn validate_table(info: &ModelInfo, vars: &[Variable]) -> Result<(), Vec<Str
             VarType::Real { start: Some(s), .. } if s.is_nan() => {
                 p.push(format!("start value of '{n}' is NaN"));
             }
-            VarType::Enumeration { type_name, items, start } => {
+            VarType::Enumeration {
+                type_name,
+                items,
+                start,
+            } => {
                 if items.is_empty() {
-                    p.push(format!("enumeration type '{type_name}' of '{n}' has no items"));
+                    p.push(format!(
+                        "enumeration type '{type_name}' of '{n}' has no items"
+                    ));
                 }
                 if let Some(s) = start {
                     if *s < 1 || *s as usize > items.len() {
@@ -182,7 +201,9 @@ pub fn validate_table(info: &ModelInfo, vars: &[Variable]) -> Result<(), Vec<Str
                 }
                 if let Some(prev) = enums.insert(type_name, items) {
                     if prev != *items {
-                        p.push(format!("enumeration type '{type_name}' is declared with different items"));
+                        p.push(format!(
+                            "enumeration type '{type_name}' is declared with different items"
+                        ));
                     }
                 }
             }
@@ -396,7 +417,10 @@ pub fn render(info: &ModelInfo, vars: &[Variable], guid: &str) -> String {
     let mut seen = HashSet::new();
     let mut types = String::new();
     for v in vars {
-        if let VarType::Enumeration { type_name, items, .. } = &v.ty {
+        if let VarType::Enumeration {
+            type_name, items, ..
+        } = &v.ty
+        {
             if seen.insert(*type_name) {
                 let _ = writeln!(
                     types,
@@ -423,7 +447,11 @@ pub fn render(info: &ModelInfo, vars: &[Variable], guid: &str) -> String {
 
     x.push_str("  <LogCategories>\n");
     for (n, d) in LOG_CATEGORIES {
-        let _ = writeln!(x, r#"    <Category name="{n}" description="{}"/>"#, escape(d));
+        let _ = writeln!(
+            x,
+            r#"    <Category name="{n}" description="{}"/>"#,
+            escape(d)
+        );
     }
     x.push_str("  </LogCategories>\n");
     let _ = writeln!(
@@ -488,7 +516,9 @@ pub fn render(info: &ModelInfo, vars: &[Variable], guid: &str) -> String {
         };
         match &v.ty {
             VarType::Real { unit, .. } => {
-                let u = unit.map(|u| format!(r#" unit="{}""#, escape(u))).unwrap_or_default();
+                let u = unit
+                    .map(|u| format!(r#" unit="{}""#, escape(u)))
+                    .unwrap_or_default();
                 let _ = write!(x, "<Real{u}{start_attr}/>");
             }
             VarType::Integer { .. } => {
@@ -551,7 +581,10 @@ mod tests {
 
     #[test]
     fn escaping() {
-        assert_eq!(escape(r#"a<b & "c" 'd'>"#), "a&lt;b &amp; &quot;c&quot; &apos;d&apos;&gt;");
+        assert_eq!(
+            escape(r#"a<b & "c" 'd'>"#),
+            "a&lt;b &amp; &quot;c&quot; &apos;d&apos;&gt;"
+        );
         assert_eq!(escape("x\u{1}y\nz"), "x\u{FFFD}y&#10;z");
     }
 

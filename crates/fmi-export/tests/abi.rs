@@ -18,10 +18,16 @@ fn instantiates_and_matches_the_analytic_solution() {
     // free response from x0 = 1, v0 = 0 after 10 s, in one exact step
     let (x, v) = exact_step(1.0, 4.0, 0.4, 1.0, 0.0, 10.0);
     let got = f.get_reals(&[VR_X, VR_V]).unwrap();
-    assert!((got[0] - x).abs() < 1e-12 && (got[1] - v).abs() < 1e-12, "{got:?} vs {x} {v}");
+    assert!(
+        (got[0] - x).abs() < 1e-12 && (got[1] - v).abs() < 1e-12,
+        "{got:?} vs {x} {v}"
+    );
     assert_eq!(f.get_integer(VR_STEPS), Ok(1000));
     let mut t = 0.0;
-    assert_eq!(unsafe { abi::get_real_status::<Osc>(f.c, fmi2LastSuccessfulTime, &mut t) }, fmi2OK);
+    assert_eq!(
+        unsafe { abi::get_real_status::<Osc>(f.c, fmi2LastSuccessfulTime, &mut t) },
+        fmi2OK
+    );
     assert!((t - 10.0).abs() < 1e-9);
     assert!(f.sink.errors().is_empty());
 }
@@ -31,8 +37,12 @@ fn guid_mismatch_returns_null_with_reason() {
     let (c, sink) = try_instantiate::<Osc>("x", fmi2CoSimulation, "{not-the-guid}", None, false);
     assert!(c.is_null());
     let e = sink.errors();
-    assert!(e.iter().any(|m| m.contains("GUID mismatch") && m.contains("{not-the-guid}")
-        && m.contains(fmi_export::guid::<Osc>())), "{e:?}");
+    assert!(
+        e.iter().any(|m| m.contains("GUID mismatch")
+            && m.contains("{not-the-guid}")
+            && m.contains(fmi_export::guid::<Osc>())),
+        "{e:?}"
+    );
 }
 
 #[test]
@@ -40,15 +50,29 @@ fn model_exchange_and_unknown_types_are_refused() {
     let g = fmi_export::guid::<Osc>();
     let (c, sink) = try_instantiate::<Osc>("me", fmi2ModelExchange, g, None, false);
     assert!(c.is_null());
-    assert!(sink.errors().iter().any(|m| m.contains("fmi2ModelExchange")));
+    assert!(sink
+        .errors()
+        .iter()
+        .any(|m| m.contains("fmi2ModelExchange")));
     let (c, sink) = try_instantiate::<Osc>("t7", 7, g, None, false);
     assert!(c.is_null());
-    assert!(sink.errors().iter().any(|m| m.contains("unknown fmuType 7")));
+    assert!(sink
+        .errors()
+        .iter()
+        .any(|m| m.contains("unknown fmuType 7")));
     let (c, sink) = try_instantiate::<Osc>("", fmi2CoSimulation, g, None, false);
     assert!(c.is_null());
     assert!(sink.errors().iter().any(|m| m.contains("instance name")));
     let c = unsafe {
-        abi::instantiate::<Osc>(c"n".as_ptr(), fmi2CoSimulation, guid_c::<Osc>().as_ptr(), std::ptr::null(), std::ptr::null(), 0, 0)
+        abi::instantiate::<Osc>(
+            c"n".as_ptr(),
+            fmi2CoSimulation,
+            guid_c::<Osc>().as_ptr(),
+            std::ptr::null(),
+            std::ptr::null(),
+            0,
+            0,
+        )
     };
     assert!(c.is_null());
 }
@@ -63,15 +87,32 @@ fn resource_uri_forms_decode_to_the_same_path() {
     ] {
         let (c, sink) = try_instantiate::<Osc>("r", fmi2CoSimulation, g, Some(uri), false);
         assert!(!c.is_null(), "{uri}: {:?}", sink.take());
-        let f = Fmu::<Osc> { c, sink, _m: Default::default() };
+        let f = Fmu::<Osc> {
+            c,
+            sink,
+            _m: Default::default(),
+        };
         assert_eq!(f.setup(0.0, None), fmi2OK);
         assert_eq!(f.enter(), fmi2OK);
-        assert_eq!(f.get_string(VR_RESOURCES).unwrap(), "/tmp/my fmu/resources", "{uri}");
+        assert_eq!(
+            f.get_string(VR_RESOURCES).unwrap(),
+            "/tmp/my fmu/resources",
+            "{uri}"
+        );
     }
-    for bad in ["http://example.org/r", "file://server/share/r", "file:///bad%zz"] {
+    for bad in [
+        "http://example.org/r",
+        "file://server/share/r",
+        "file:///bad%zz",
+    ] {
         let (c, sink) = try_instantiate::<Osc>("r", fmi2CoSimulation, g, Some(bad), false);
         assert!(c.is_null(), "{bad} accepted");
-        assert!(sink.errors().iter().any(|m| m.contains("resource location")), "{bad}");
+        assert!(
+            sink.errors()
+                .iter()
+                .any(|m| m.contains("resource location")),
+            "{bad}"
+        );
     }
 }
 
@@ -128,7 +169,11 @@ fn do_step_checks_time_step_and_stop_time() {
     assert!(f.has_error("communicationStepSize must be > 0"));
     // within the relative tolerance: accepted
     assert_eq!(f.step(1.0 + 1e-13, 0.01), fmi2OK);
-    assert_eq!(f.step(1.01 + 1e-7, 0.01), fmi2Error, "1e-7 off is beyond 1e-9 relative");
+    assert_eq!(
+        f.step(1.01 + 1e-7, 0.01),
+        fmi2Error,
+        "1e-7 off is beyond 1e-9 relative"
+    );
     // up to the stop time, not beyond
     assert_eq!(f.step(1.01, 0.04), fmi2OK);
     assert_eq!(f.step(1.05, 0.01), fmi2Error);
@@ -255,7 +300,11 @@ fn reset_returns_to_the_instantiated_state() {
     f.init();
     assert_eq!(f.get_real(VR_K), Ok(4.0));
     for i in 0..100 {
-        assert_eq!(f.step(i as f64 * 0.01, 0.01), fmi2OK, "time restarts at 0 after reset");
+        assert_eq!(
+            f.step(i as f64 * 0.01, 0.01),
+            fmi2OK,
+            "time restarts at 0 after reset"
+        );
     }
     assert_eq!(f.get_reals(&[VR_X, VR_V]).unwrap(), want);
 }
@@ -264,7 +313,11 @@ fn reset_returns_to_the_instantiated_state() {
 fn errors_are_logged_through_percent_s_even_with_logging_off() {
     let f = Fmu::<Osc>::new("log");
     // logging is off (instantiated with loggingOn = 0): an error still arrives
-    assert_eq!(f.get_real(VR_X), Err(fmi2Error), "GetReal in Instantiated is illegal");
+    assert_eq!(
+        f.get_real(VR_X),
+        Err(fmi2Error),
+        "GetReal in Instantiated is illegal"
+    );
     let recs = f.sink.take();
     assert_eq!(recs.len(), 1, "{recs:?}");
     let r = &recs[0];
@@ -272,23 +325,46 @@ fn errors_are_logged_through_percent_s_even_with_logging_off() {
     assert_eq!(r.status, 3);
     assert_eq!(r.instance, "log");
     assert_eq!(r.category, "logStatusError");
-    assert!(r.message.contains("fmi2GetReal: illegal call in state Instantiated"), "{}", r.message);
+    assert!(
+        r.message
+            .contains("fmi2GetReal: illegal call in state Instantiated"),
+        "{}",
+        r.message
+    );
     // OK-level call traces only with logging on
     f.init();
     assert!(f.sink.take().is_empty());
     let cat = CString::new("logCalls").unwrap();
     let cats = [cat.as_ptr()];
-    assert_eq!(unsafe { abi::set_debug_logging::<Osc>(f.c, 1, 1, cats.as_ptr()) }, fmi2OK);
+    assert_eq!(
+        unsafe { abi::set_debug_logging::<Osc>(f.c, 1, 1, cats.as_ptr()) },
+        fmi2OK
+    );
     f.step(0.0, 0.01);
     let recs = f.sink.take();
-    assert!(recs.iter().any(|r| r.status == 0 && r.category == "logCalls" && r.message.contains("fmi2DoStep: t = 0, h = 0.01")), "{recs:?}");
+    assert!(
+        recs.iter().any(|r| r.status == 0
+            && r.category == "logCalls"
+            && r.message.contains("fmi2DoStep: t = 0, h = 0.01")),
+        "{recs:?}"
+    );
     // a '%' in the text passes through untouched (it is an argument, never the format)
     let weird = CString::new("%s%n%x").unwrap();
     let cats = [weird.as_ptr()];
-    assert_eq!(unsafe { abi::set_debug_logging::<Osc>(f.c, 1, 1, cats.as_ptr()) }, fmi2Error);
-    assert!(f.has_error("unknown log category '%s%n%x'"), "{:?}", f.sink.errors());
+    assert_eq!(
+        unsafe { abi::set_debug_logging::<Osc>(f.c, 1, 1, cats.as_ptr()) },
+        fmi2Error
+    );
+    assert!(
+        f.has_error("unknown log category '%s%n%x'"),
+        "{:?}",
+        f.sink.errors()
+    );
     // logging off again: no traces
-    assert_eq!(unsafe { abi::set_debug_logging::<Osc>(f.c, 0, 0, std::ptr::null()) }, fmi2OK);
+    assert_eq!(
+        unsafe { abi::set_debug_logging::<Osc>(f.c, 0, 0, std::ptr::null()) },
+        fmi2OK
+    );
     f.sink.clear();
     f.step(0.01, 0.01);
     assert!(f.sink.take().is_empty());
@@ -340,22 +416,40 @@ fn null_components_are_refused_everywhere() {
     let mut x = [0.0];
     unsafe {
         assert_eq!(abi::do_step::<Osc>(n, 0.0, 0.1, 0), fmi2Error);
-        assert_eq!(abi::get_real::<Osc>(n, vr.as_ptr(), 1, x.as_mut_ptr()), fmi2Error);
-        assert_eq!(abi::set_real::<Osc>(n, vr.as_ptr(), 1, x.as_ptr()), fmi2Error);
+        assert_eq!(
+            abi::get_real::<Osc>(n, vr.as_ptr(), 1, x.as_mut_ptr()),
+            fmi2Error
+        );
+        assert_eq!(
+            abi::set_real::<Osc>(n, vr.as_ptr(), 1, x.as_ptr()),
+            fmi2Error
+        );
         assert_eq!(abi::enter_initialization_mode::<Osc>(n), fmi2Error);
         assert_eq!(abi::reset::<Osc>(n), fmi2Error);
         assert_eq!(abi::terminate::<Osc>(n), fmi2Error);
-        assert_eq!(abi::set_debug_logging::<Osc>(n, 0, 0, std::ptr::null()), fmi2Error);
+        assert_eq!(
+            abi::set_debug_logging::<Osc>(n, 0, 0, std::ptr::null()),
+            fmi2Error
+        );
         abi::free_instance::<Osc>(n);
     }
     // an instance of another model type is not accepted either
     let p = Fmu::<OscPlus>::new("plus");
-    assert_eq!(unsafe { abi::enter_initialization_mode::<Osc>(p.c) }, fmi2Error);
+    assert_eq!(
+        unsafe { abi::enter_initialization_mode::<Osc>(p.c) },
+        fmi2Error
+    );
     // NULL arrays with n > 0
     let f = Fmu::<Osc>::new("nullarr");
     f.init();
-    assert_eq!(unsafe { abi::get_real::<Osc>(f.c, std::ptr::null(), 1, x.as_mut_ptr()) }, fmi2Error);
-    assert_eq!(unsafe { abi::get_real::<Osc>(f.c, std::ptr::null(), 0, std::ptr::null_mut()) }, fmi2OK);
+    assert_eq!(
+        unsafe { abi::get_real::<Osc>(f.c, std::ptr::null(), 1, x.as_mut_ptr()) },
+        fmi2Error
+    );
+    assert_eq!(
+        unsafe { abi::get_real::<Osc>(f.c, std::ptr::null(), 0, std::ptr::null_mut()) },
+        fmi2OK
+    );
 }
 
 #[test]
@@ -363,13 +457,22 @@ fn strings_booleans_and_status_functions() {
     let f = Fmu::<Osc>::new("misc");
     let s = CString::new("left arm").unwrap();
     let vr = [VR_LABEL];
-    assert_eq!(unsafe { abi::set_string::<Osc>(f.c, vr.as_ptr(), 1, &s.as_ptr()) }, fmi2OK);
+    assert_eq!(
+        unsafe { abi::set_string::<Osc>(f.c, vr.as_ptr(), 1, &s.as_ptr()) },
+        fmi2OK
+    );
     let off: c_int = 0;
-    assert_eq!(unsafe { abi::set_boolean::<Osc>(f.c, &VR_ACTIVE, 1, &off) }, fmi2OK);
+    assert_eq!(
+        unsafe { abi::set_boolean::<Osc>(f.c, &VR_ACTIVE, 1, &off) },
+        fmi2OK
+    );
     f.init();
     assert_eq!(f.get_string(VR_LABEL).unwrap(), "left arm");
     let mut b: c_int = 7;
-    assert_eq!(unsafe { abi::get_boolean::<Osc>(f.c, &VR_ACTIVE, 1, &mut b) }, fmi2OK);
+    assert_eq!(
+        unsafe { abi::get_boolean::<Osc>(f.c, &VR_ACTIVE, 1, &mut b) },
+        fmi2OK
+    );
     assert_eq!(b, 0);
     // inactive: the force has no effect
     assert_eq!(f.set_real(VR_FORCE, 100.0), fmi2OK);
@@ -377,17 +480,40 @@ fn strings_booleans_and_status_functions() {
     let (x, _) = exact_step(1.0, 4.0, 0.4, 1.0, 0.0, 1.0);
     assert!((f.get_real(VR_X).unwrap() - x).abs() < 1e-14);
     let mut term = 5;
-    assert_eq!(unsafe { abi::get_boolean_status::<Osc>(f.c, fmi2Terminated, &mut term) }, fmi2OK);
+    assert_eq!(
+        unsafe { abi::get_boolean_status::<Osc>(f.c, fmi2Terminated, &mut term) },
+        fmi2OK
+    );
     assert_eq!(term, 0);
     let mut v = 0;
-    assert_eq!(unsafe { abi::get_status::<Osc>(f.c, fmi2DoStepStatus, &mut v) }, fmi2Error);
+    assert_eq!(
+        unsafe { abi::get_status::<Osc>(f.c, fmi2DoStepStatus, &mut v) },
+        fmi2Error
+    );
     assert!(f.has_error("not provided"));
     assert_eq!(unsafe { abi::cancel_step::<Osc>(f.c) }, fmi2Error);
     let mut d = [0.0];
     unsafe {
-        assert_eq!(abi::get_directional_derivative::<Osc>(f.c, &VR_X, 1, &VR_FORCE, 1, d.as_ptr(), d.as_mut_ptr()), fmi2Error);
-        assert_eq!(abi::set_real_input_derivatives::<Osc>(f.c, &VR_FORCE, 1, &1, d.as_ptr()), fmi2Error);
-        assert_eq!(abi::get_real_output_derivatives::<Osc>(f.c, &VR_X, 1, &1, d.as_mut_ptr()), fmi2Error);
+        assert_eq!(
+            abi::get_directional_derivative::<Osc>(
+                f.c,
+                &VR_X,
+                1,
+                &VR_FORCE,
+                1,
+                d.as_ptr(),
+                d.as_mut_ptr()
+            ),
+            fmi2Error
+        );
+        assert_eq!(
+            abi::set_real_input_derivatives::<Osc>(f.c, &VR_FORCE, 1, &1, d.as_ptr()),
+            fmi2Error
+        );
+        assert_eq!(
+            abi::get_real_output_derivatives::<Osc>(f.c, &VR_X, 1, &1, d.as_mut_ptr()),
+            fmi2Error
+        );
     }
     assert!(f.has_error("not supported (providesDirectionalDerivative"));
     assert!(f.has_error("canInterpolateInputs"));

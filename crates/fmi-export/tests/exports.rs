@@ -20,7 +20,14 @@ extern "C" {
         visible: fmi2Boolean,
         logging: fmi2Boolean,
     ) -> fmi2Component;
-    fn fmi2SetupExperiment(c: fmi2Component, td: c_int, tol: f64, t0: f64, sd: c_int, stop: f64) -> fmi2Status;
+    fn fmi2SetupExperiment(
+        c: fmi2Component,
+        td: c_int,
+        tol: f64,
+        t0: f64,
+        sd: c_int,
+        stop: f64,
+    ) -> fmi2Status;
     fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status;
     fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status;
     fn fmi2DoStep(c: fmi2Component, t: f64, h: f64, nsp: c_int) -> fmi2Status;
@@ -32,11 +39,22 @@ extern "C" {
 fn exported_symbols_drive_the_model() {
     unsafe {
         assert_eq!(CStr::from_ptr(fmi2GetVersion()).to_str(), Ok("2.0"));
-        assert_eq!(CStr::from_ptr(fmi2GetTypesPlatform()).to_str(), Ok("default"));
+        assert_eq!(
+            CStr::from_ptr(fmi2GetTypesPlatform()).to_str(),
+            Ok("default")
+        );
         let sink = Box::<LogSink>::default();
         let cb = callbacks(&sink);
         let guid = guid_c::<Osc>();
-        let c = fmi2Instantiate(c"m".as_ptr(), fmi2CoSimulation, guid.as_ptr(), std::ptr::null(), &cb, 0, 0);
+        let c = fmi2Instantiate(
+            c"m".as_ptr(),
+            fmi2CoSimulation,
+            guid.as_ptr(),
+            std::ptr::null(),
+            &cb,
+            0,
+            0,
+        );
         assert!(!c.is_null());
         assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), fmi2OK);
         assert_eq!(fmi2EnterInitializationMode(c), fmi2OK);

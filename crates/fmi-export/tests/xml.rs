@@ -50,7 +50,10 @@ fn invalid_tables_are_reported() {
         value_reference: VR_M,
         causality: Causality::Input,
         variability: Variability::Continuous,
-        ty: VarType::Real { start: None, unit: None },
+        ty: VarType::Real {
+            start: None,
+            unit: None,
+        },
         description: String::new(),
     });
     let p = fmi_export::xml::validate_table(&<Osc as fmi_export::Model>::info(), &v).unwrap_err();
@@ -68,11 +71,19 @@ fn drift_check_fails_on_difference_and_blesses() {
     std::env::set_var("PULSR_BLESS", "1");
     fmi_export::xml::check_model_description::<Osc>(&path);
     std::env::remove_var("PULSR_BLESS");
-    assert_eq!(std::fs::read_to_string(&path).unwrap(), fmi_export::xml::model_description::<Osc>());
+    assert_eq!(
+        std::fs::read_to_string(&path).unwrap(),
+        fmi_export::xml::model_description::<Osc>()
+    );
     fmi_export::xml::check_model_description::<Osc>(&path); // identical: passes
-    let edited = std::fs::read_to_string(&path).unwrap().replace("valueReference=\"7\"", "valueReference=\"70\"");
+    let edited = std::fs::read_to_string(&path)
+        .unwrap()
+        .replace("valueReference=\"7\"", "valueReference=\"70\"");
     std::fs::write(&path, edited).unwrap();
     let r = std::panic::catch_unwind(|| fmi_export::xml::check_model_description::<Osc>(&path));
     let msg = *r.unwrap_err().downcast::<String>().unwrap();
-    assert!(msg.contains("PULSR_BLESS=1") && msg.contains("valueReference=\"70\""), "{msg}");
+    assert!(
+        msg.contains("PULSR_BLESS=1") && msg.contains("valueReference=\"70\""),
+        "{msg}"
+    );
 }

@@ -68,7 +68,10 @@ fn exit_initialization_puts_the_hand_on_the_moving_target() {
         let g = |f: &ArmFmu, n: &str| f.get_real(vr(n)).unwrap();
         assert!((g(&f, "hand_x") - 0.03).abs() < 1e-12 && (g(&f, "hand_y") - 0.40).abs() < 1e-12);
         assert!((g(&f, "hand_vx") - 0.05).abs() < 1e-12 && (g(&f, "hand_vy") - 0.12).abs() < 1e-12);
-        let (a, fo) = (g(&f, "activation_biceps_long"), g(&f, "force_triceps_lateral"));
+        let (a, fo) = (
+            g(&f, "activation_biceps_long"),
+            g(&f, "force_triceps_lateral"),
+        );
         assert!(a > 0.0 && fo > 0.0, "{a} {fo}");
         // A few steps keep the hand near the (held, extrapolated) target.
         for k in 0..50 {

@@ -538,6 +538,28 @@ impl Simulation {
         self.units[u].set_reals(&inp.vrs, &inp.vals)
     }
 
+    /// As `apply_inputs` during initialization, except that a value of a source still in
+    /// initialization mode that is not finite (outputs not valid before its exit) is not
+    /// propagated: the input keeps its start value. Non-finite values of sources that
+    /// have exited are errors as always.
+    fn apply_initial_inputs(&mut self, u: usize, exited: &[bool]) -> Result<()> {
+        let inp = &mut self.inputs[u];
+        let mut vrs = Vec::with_capacity(inp.vrs.len());
+        let mut vals = Vec::with_capacity(inp.vrs.len());
+        for (k, &(su, si)) in inp.src.iter().enumerate() {
+            let v = self.reads[su].now[si];
+            inp.vals[k] = v;
+            if v.is_finite() || exited[su] {
+                vrs.push(inp.vrs[k]);
+                vals.push(v);
+            }
+        }
+        if vrs.is_empty() {
+            return Ok(());
+        }
+        self.units[u].set_reals(&vrs, &vals)
+    }
+
     #[inline]
     fn step_unit(&mut self, u: usize, t: f64, h: f64) -> Result<()> {
         if self.desc.profile_units {
@@ -576,10 +598,12 @@ impl Simulation {
         for u in 0..self.units.len() {
             self.read_unit(u)?;
         }
+        let mut exited = vec![false; self.units.len()];
         for k in 0..self.order.len() {
             let u = self.order[k];
-            self.apply_inputs(u, None)?;
+            self.apply_initial_inputs(u, &exited)?;
             self.units[u].exit_initialization()?;
+            exited[u] = true;
             self.read_unit(u)?;
         }
         for u in 0..self.units.len() {

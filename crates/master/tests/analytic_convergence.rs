@@ -96,7 +96,8 @@ fn convergence(algorithm: fn() -> AlgorithmSpec) -> (Vec<f64>, Vec<f64>) {
 
 #[test]
 fn convergence_orders_of_the_three_algorithms() {
-    let cases: [(&str, fn() -> AlgorithmSpec, f64); 4] = [
+    type Case = (&'static str, fn() -> AlgorithmSpec, f64);
+    let cases: [Case; 4] = [
         ("gauss_seidel", gs, 1.0),
         ("jacobi", jacobi, 1.0),
         ("iterative (end hold)", || iterative(InputHold::End), 1.0),

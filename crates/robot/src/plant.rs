@@ -5,7 +5,7 @@
 //! free mechanism bounded (no drift) and lets the strap impulse of a sub-step be exactly
 //! `F_B h`, which is what makes action equal reaction across the coupling.
 
-use pulsr_controllers::robot_model::{jacobian_sc_pub, mat_t_vec, mat_vec, solve2};
+use pulsr_controllers::robot_model::{mat_t_vec, solve2, Kinematics};
 use pulsr_controllers::RobotModel;
 use serde::{Deserialize, Serialize};
 
@@ -40,7 +40,7 @@ impl Plant {
     /// B's position and velocity now.
     #[inline]
     pub fn end_effector(&self) -> EndEffector {
-        let k = self.model.kinematics(self.state.q, self.state.qd);
+        let k = self.model.kinematics_pos_vel(self.state.q, self.state.qd);
         EndEffector { x: k.x, v: k.v }
     }
 
@@ -51,31 +51,30 @@ impl Plant {
             .kinetic_energy(self.state.q, self.state.qd)
     }
 
-    /// One sub-step of `h` (s) with joint torques `tau` (N m) and the force on B given by
-    /// `force(x_B, v_B)` at the sub-step's start. Returns that force (N) and the friction
-    /// torques used (N m).
+    /// Kinematics at the current state, to be passed to [`advance`](Self::advance) (one
+    /// pair of sin/cos per sub-step).
     #[inline]
-    pub fn substep<F: FnOnce([f64; 2], [f64; 2]) -> [f64; 2]>(
+    pub fn kinematics(&self) -> Kinematics {
+        self.model.kinematics_pos_vel(self.state.q, self.state.qd)
+    }
+
+    /// One sub-step of `h` (s) with joint torques `tau` (N m) and the force `fb` (N) on B,
+    /// from the state `k` was computed at. Returns the generalised force of `fb`
+    /// (J^T fb, N m) and the friction torques used (N m).
+    #[inline]
+    pub fn advance(
         &mut self,
+        k: &Kinematics,
         tau: [f64; 2],
+        fb: [f64; 2],
         h: f64,
-        force: F,
     ) -> ([f64; 2], [f64; 2]) {
-        let g = &self.model.geometry;
         let d = &self.model.dynamics;
         let JointState { q, qd } = self.state;
-        let (s1, c1) = q[0].sin_cos();
-        let (s2, c2) = q[1].sin_cos();
-        let jac = jacobian_sc_pub(g, s1, c1, s2, c2);
-        let x = [g.l1 * c1 + g.l4 * c2, g.l1 * s1 + g.l4 * s2];
-        let v = mat_vec(&jac, qd);
-        let fb = force(x, v);
-        let cphi = c2 * c1 + s2 * s1;
-        let sphi = s2 * c1 - c2 * s1;
-        let m = d.mass_matrix_cs(cphi);
-        let c = d.centrifugal_s(sphi, qd);
+        let m = d.mass_matrix_cs(k.cphi);
+        let c = d.centrifugal_s(k.sphi, qd);
         let fr = d.friction(qd);
-        let jtf = mat_t_vec(&jac, fb);
+        let jtf = mat_t_vec(&k.jac, fb);
         let rhs = [
             tau[0] + jtf[0] - c[0] - fr[0],
             tau[1] + jtf[1] - c[1] - fr[1],
@@ -87,6 +86,6 @@ impl Plant {
             q: [q[0] + h * qd_new[0], q[1] + h * qd_new[1]],
             qd: qd_new,
         };
-        (fb, fr)
+        (jtf, fr)
     }
 }

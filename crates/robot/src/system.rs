@@ -378,7 +378,7 @@ impl PulsrSystem {
 
     fn refresh_state_outputs(&mut self, singular_ctrl: bool) {
         let s = self.plant.state;
-        let ee = self.plant.end_effector();
+        let ee = self.plant.kinematics();
         let e = &self.config.encoder;
         let o = &mut self.outputs;
         o.ee_pos = ee.x;
@@ -410,30 +410,29 @@ impl PulsrSystem {
         for k in 0..n {
             let s = k as f64 / n as f64;
             let hand = hand0.lerp(&hand1, s);
+            let kin = self.plant.kinematics();
+            let fs = if strap.attached {
+                strap.force_on_robot(kin.x, kin.v, hand.pos, hand.vel)
+            } else {
+                [0.0; 2]
+            };
+            let fb = [fs[0] + push[0], fs[1] + push[1]];
             if self.since_control >= self.config.control_period * (1.0 - 1e-9) {
                 let t = self.time + k as f64 * hs;
-                let dt = if k == 0 && self.since_control.is_infinite() {
+                let dt = if self.since_control.is_infinite() {
                     self.config.control_period
                 } else {
                     (t - self.last_sample_time).max(1e-12)
                 };
-                self.control(t, dt, hand, inp, hs);
+                self.control(t, dt, fb, inp, hs);
                 self.since_control = 0.0;
                 singular_ctrl |= self.controller.as_ref().is_some_and(|c| c.near_singular());
                 saturated[0] |= self.actuators.saturated[0];
                 saturated[1] |= self.actuators.saturated[1];
             }
             let tau = self.tau_applied;
-            let JointState { q: q0, qd: qd0 } = self.plant.state;
-            let (fb, fr) = self.plant.substep(tau, hs, |xb, vb| {
-                let f = if strap.attached {
-                    strap.force_on_robot(xb, vb, hand.pos, hand.vel)
-                } else {
-                    [0.0; 2]
-                };
-                [f[0] + push[0], f[1] + push[1]]
-            });
-            let fs = [fb[0] - push[0], fb[1] - push[1]];
+            let qd0 = self.plant.state.qd;
+            let (jtf, fr) = self.plant.advance(&kin, tau, fb, hs);
             impulse[0] += fs[0] * hs;
             impulse[1] += fs[1] * hs;
             // energy ledger: each generalised force times hs times the mean of the
@@ -441,8 +440,6 @@ impl PulsrSystem {
             // energy change of a symplectic Euler step at constant M
             let qd1 = self.plant.state.qd;
             let dq = [0.5 * hs * (qd0[0] + qd1[0]), 0.5 * hs * (qd0[1] + qd1[1])];
-            let jac = self.config.robot.geometry.jacobian(q0);
-            let jtf = pulsr_controllers::robot_model::mat_t_vec(&jac, fb);
             self.energy.motor_work += tau[0] * dq[0] + tau[1] * dq[1];
             self.energy.external_work += jtf[0] * dq[0] + jtf[1] * dq[1];
             self.energy.friction_loss += fr[0] * dq[0] + fr[1] * dq[1];
@@ -474,17 +471,9 @@ impl PulsrSystem {
 
     /// One control instant: sample the sensors, run the law, set the drive torques.
     #[inline]
-    fn control(&mut self, t: f64, dt: f64, hand: HandState, inp: &StepInputs, hold: f64) {
-        let ee = self.plant.end_effector();
-        let strap = self.config.strap;
-        let f_true = if strap.attached {
-            strap.force_on_robot(ee.x, ee.v, hand.pos, hand.vel)
-        } else {
-            [0.0; 2]
-        };
-        let force = self
-            .force_sensor
-            .read([f_true[0] + inp.push[0], f_true[1] + inp.push[1]]);
+    /// `f_true` is the force on B (N) at this instant (strap plus push).
+    fn control(&mut self, t: f64, dt: f64, f_true: [f64; 2], inp: &StepInputs, hold: f64) {
+        let force = self.force_sensor.read(f_true);
         let theta = self.encoder_angles();
         let omega = self.velocity.update(theta, dt);
         self.last_sample_time = t;

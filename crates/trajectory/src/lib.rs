@@ -168,7 +168,9 @@ fn check_finite(name: &str, v: f64) -> Result<(), SpecError> {
     if v.is_finite() {
         Ok(())
     } else {
-        Err(SpecError(format!("{name} must be a finite number, got {v}")))
+        Err(SpecError(format!(
+            "{name} must be a finite number, got {v}"
+        )))
     }
 }
 fn check_positive(name: &str, v: f64, unit: &str) -> Result<(), SpecError> {
@@ -319,7 +321,11 @@ impl Path {
                 let w = TAU * self.inv_period;
                 let half = 0.5 * s.length;
                 let (sn, cs) = (TAU * phase).sin_cos();
-                ([-half * cs, 0.0], [half * w * sn, 0.0], [half * w * w * cs, 0.0])
+                (
+                    [-half * cs, 0.0],
+                    [half * w * sn, 0.0],
+                    [half * w * w * cs, 0.0],
+                )
             }
             _ => unreachable!("kind and spec are built together"),
         };

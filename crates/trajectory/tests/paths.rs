@@ -39,18 +39,34 @@ fn specs() -> Vec<PathSpec> {
             start_phase: 0.37,
             clockwise: true,
         }),
-        PathSpec::Ellipse(EllipseSpec { eccentricity: 0.0, ..Default::default() }),
+        PathSpec::Ellipse(EllipseSpec {
+            eccentricity: 0.0,
+            ..Default::default()
+        }),
         PathSpec::Circle(CircleSpec::default()),
-        PathSpec::Circle(CircleSpec { clockwise: true, start_phase: 0.25, ..Default::default() }),
+        PathSpec::Circle(CircleSpec {
+            clockwise: true,
+            start_phase: 0.25,
+            ..Default::default()
+        }),
     ]
 }
 
 #[test]
 fn ellipse_perimeter_matches_the_elliptic_integral() {
     for e in [0.0, 0.5, 0.94, 0.99, 0.999] {
-        let p = PathSpec::Ellipse(EllipseSpec { eccentricity: e, ..Default::default() }).build().unwrap();
+        let p = PathSpec::Ellipse(EllipseSpec {
+            eccentricity: e,
+            ..Default::default()
+        })
+        .build()
+        .unwrap();
         let want = 4.0 * 0.11 * elliptic_e(e * e);
-        assert!((p.lap_length() / want - 1.0).abs() < 1e-13, "e = {e}: {} vs {want}", p.lap_length());
+        assert!(
+            (p.lap_length() / want - 1.0).abs() < 1e-13,
+            "e = {e}: {} vs {want}",
+            p.lap_length()
+        );
     }
 }
 
@@ -70,7 +86,10 @@ fn constant_speed_along_the_arc_to_1e_6() {
             // the reported speed too
             assert!((norm(p.sample(t).vel) / v - 1.0).abs() < 1e-12);
         }
-        assert!(worst < 1e-6, "{spec:?}: worst relative speed deviation {worst:e}");
+        assert!(
+            worst < 1e-6,
+            "{spec:?}: worst relative speed deviation {worst:e}"
+        );
     }
 }
 
@@ -89,7 +108,10 @@ fn equal_times_cover_equal_arc_lengths() {
             len += norm([q[0] - prev[0], q[1] - prev[1]]);
             prev = q;
         }
-        assert!((len / (p.lap_length() / m as f64) - 1.0).abs() < 1e-6, "segment {k}: {len}");
+        assert!(
+            (len / (p.lap_length() / m as f64) - 1.0).abs() < 1e-6,
+            "segment {k}: {len}"
+        );
     }
 }
 
@@ -97,20 +119,36 @@ fn equal_times_cover_equal_arc_lengths() {
 fn velocity_and_acceleration_match_finite_differences() {
     let mut all = specs();
     all.push(PathSpec::Line(LineSpec::default()));
-    all.push(PathSpec::Line(LineSpec { orientation: 0.7, start_phase: 0.6, ..Default::default() }));
+    all.push(PathSpec::Line(LineSpec {
+        orientation: 0.7,
+        start_phase: 0.6,
+        ..Default::default()
+    }));
     for spec in all {
         let p = spec.build().unwrap();
         let dt = 1e-5 * p.period();
-        let vscale = (0..100).map(|i| norm(p.sample(i as f64 * p.period() / 100.0).vel)).fold(0.0, f64::max);
-        let ascale = (0..1000).map(|i| norm(p.sample(i as f64 * p.period() / 1000.0).acc)).fold(0.0, f64::max);
+        let vscale = (0..100)
+            .map(|i| norm(p.sample(i as f64 * p.period() / 100.0).vel))
+            .fold(0.0, f64::max);
+        let ascale = (0..1000)
+            .map(|i| norm(p.sample(i as f64 * p.period() / 1000.0).acc))
+            .fold(0.0, f64::max);
         for i in 0..2000 {
             let t = p.period() * (i as f64 + 0.5) / 2000.0;
             let (a, s, b) = (p.sample(t - dt), p.sample(t), p.sample(t + dt));
             for d in 0..2 {
                 let fv = (b.pos[d] - a.pos[d]) / (2.0 * dt);
                 let fa = (b.vel[d] - a.vel[d]) / (2.0 * dt);
-                assert!((fv - s.vel[d]).abs() < 1e-6 * vscale, "{spec:?} t={t} vel[{d}] {fv} vs {}", s.vel[d]);
-                assert!((fa - s.acc[d]).abs() < 1e-5 * ascale, "{spec:?} t={t} acc[{d}] {fa} vs {}", s.acc[d]);
+                assert!(
+                    (fv - s.vel[d]).abs() < 1e-6 * vscale,
+                    "{spec:?} t={t} vel[{d}] {fv} vs {}",
+                    s.vel[d]
+                );
+                assert!(
+                    (fa - s.acc[d]).abs() < 1e-5 * ascale,
+                    "{spec:?} t={t} acc[{d}] {fa} vs {}",
+                    s.acc[d]
+                );
             }
         }
     }
@@ -135,8 +173,14 @@ fn laps_are_closed_and_counted() {
         let eps = 1e-9 * p.period();
         let lap_end = (1.0 - p.sample(0.0).phase) * p.period();
         let (u, w) = (p.sample(lap_end - eps), p.sample(lap_end + eps));
-        assert!(norm([u.pos[0] - w.pos[0], u.pos[1] - w.pos[1]]) < 1e-8, "{spec:?}");
-        assert!(norm([u.vel[0] - w.vel[0], u.vel[1] - w.vel[1]]) < 1e-6, "{spec:?}");
+        assert!(
+            norm([u.pos[0] - w.pos[0], u.pos[1] - w.pos[1]]) < 1e-8,
+            "{spec:?}"
+        );
+        assert!(
+            norm([u.vel[0] - w.vel[0], u.vel[1] - w.vel[1]]) < 1e-6,
+            "{spec:?}"
+        );
         assert_eq!(w.lap, u.lap + 1.0);
     }
 }
@@ -149,14 +193,23 @@ fn geometry_of_the_default_ellipse() {
     let b = a * (1.0 - 0.94f64 * 0.94).sqrt();
     // phase 0: the far end of the major axis (orientation pi/2 -> along +y)
     let s0 = p.sample(0.0);
-    assert!((s0.pos[0] - s.centre[0]).abs() < 1e-15 && (s0.pos[1] - (s.centre[1] + a)).abs() < 1e-15);
+    assert!(
+        (s0.pos[0] - s.centre[0]).abs() < 1e-15 && (s0.pos[1] - (s.centre[1] + a)).abs() < 1e-15
+    );
     // quarter of the arc length is the end of the minor axis (symmetry); counterclockwise
     // from +y goes to -x
     let q = p.sample(0.25 * s.period);
-    assert!((q.pos[0] - (s.centre[0] - b)).abs() < 1e-13 && (q.pos[1] - s.centre[1]).abs() < 1e-13, "{q:?}");
+    assert!(
+        (q.pos[0] - (s.centre[0] - b)).abs() < 1e-13 && (q.pos[1] - s.centre[1]).abs() < 1e-13,
+        "{q:?}"
+    );
     // acceleration at the end of the major axis points to the centre with v² a / b²
     let v = p.lap_length() / s.period;
-    assert!((s0.acc[1] + v * v * a / (b * b)).abs() < 1e-9 * v * v * a / (b * b), "{:?}", s0.acc);
+    assert!(
+        (s0.acc[1] + v * v * a / (b * b)).abs() < 1e-9 * v * v * a / (b * b),
+        "{:?}",
+        s0.acc
+    );
     // every point lies on the ellipse
     for i in 0..1000 {
         let x = p.sample(i as f64 * 0.00731).pos;
@@ -168,7 +221,10 @@ fn geometry_of_the_default_ellipse() {
 
 #[test]
 fn line_turns_round_smoothly_at_its_ends() {
-    let s = LineSpec { orientation: 0.0, ..Default::default() };
+    let s = LineSpec {
+        orientation: 0.0,
+        ..Default::default()
+    };
     let p = PathSpec::Line(s).build().unwrap();
     let a = p.sample(0.0);
     let b = p.sample(0.5 * s.period);
@@ -194,13 +250,55 @@ fn circle_is_a_circle() {
 #[test]
 fn bad_parameters_are_named() {
     let cases: Vec<(PathSpec, &str)> = vec![
-        (PathSpec::Ellipse(EllipseSpec { eccentricity: 1.0, ..Default::default() }), "eccentricity"),
-        (PathSpec::Ellipse(EllipseSpec { semi_major: -1.0, ..Default::default() }), "semi_major"),
-        (PathSpec::Ellipse(EllipseSpec { period: 0.0, ..Default::default() }), "period"),
-        (PathSpec::Ellipse(EllipseSpec { start_phase: 1.0, ..Default::default() }), "start_phase"),
-        (PathSpec::Ellipse(EllipseSpec { centre: [f64::NAN, 0.0], ..Default::default() }), "centre_x"),
-        (PathSpec::Circle(CircleSpec { radius: 0.0, ..Default::default() }), "radius"),
-        (PathSpec::Line(LineSpec { length: f64::INFINITY, ..Default::default() }), "length"),
+        (
+            PathSpec::Ellipse(EllipseSpec {
+                eccentricity: 1.0,
+                ..Default::default()
+            }),
+            "eccentricity",
+        ),
+        (
+            PathSpec::Ellipse(EllipseSpec {
+                semi_major: -1.0,
+                ..Default::default()
+            }),
+            "semi_major",
+        ),
+        (
+            PathSpec::Ellipse(EllipseSpec {
+                period: 0.0,
+                ..Default::default()
+            }),
+            "period",
+        ),
+        (
+            PathSpec::Ellipse(EllipseSpec {
+                start_phase: 1.0,
+                ..Default::default()
+            }),
+            "start_phase",
+        ),
+        (
+            PathSpec::Ellipse(EllipseSpec {
+                centre: [f64::NAN, 0.0],
+                ..Default::default()
+            }),
+            "centre_x",
+        ),
+        (
+            PathSpec::Circle(CircleSpec {
+                radius: 0.0,
+                ..Default::default()
+            }),
+            "radius",
+        ),
+        (
+            PathSpec::Line(LineSpec {
+                length: f64::INFINITY,
+                ..Default::default()
+            }),
+            "length",
+        ),
     ];
     for (spec, name) in cases {
         let e = spec.build().unwrap_err();

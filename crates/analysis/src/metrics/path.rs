@@ -161,6 +161,16 @@ pub struct PathIndex {
     /// `cell_start[c]..cell_start[c + 1]` indexes `cell_segments` for cell `c = iy * nx + ix`.
     cell_start: Vec<u32>,
     cell_segments: Vec<u32>,
+    /// Segments with their inverse squared length, so a query divides nowhere.
+    segs: Vec<Seg>,
+}
+
+/// A segment from `a` along `d`, with `inv_len2 = 1 / |d|^2` (0 for a zero-length segment).
+#[derive(Debug, Clone, Copy)]
+struct Seg {
+    a: [f64; 2],
+    d: [f64; 2],
+    inv_len2: f64,
 }
 
 impl PathIndex {
@@ -191,10 +201,7 @@ impl PathIndex {
         // Area-based size uses the larger side squared for thin (line-like) paths, where the
         // bounding box area is near zero.
         let area = (w * h).max(w.max(h).powi(2) / nseg as f64);
-        let mut cell = cell.unwrap_or_else(|| {
-            let f: f64 = std::env::var("PATHCELL").ok().and_then(|v| v.parse().ok()).unwrap_or(1.0);
-            (area / nseg as f64).sqrt().max(mean_seg) * f
-        });
+        let mut cell = cell.unwrap_or_else(|| (area / nseg as f64).sqrt().max(mean_seg));
         if !(cell.is_finite() && cell > 0.0) {
             cell = 1.0;
         }
@@ -235,7 +242,20 @@ impl PathIndex {
                 }
             }
         }
+        let segs = (0..nseg)
+            .map(|i| {
+                let (a, b) = path.segment(i);
+                let d = [b[0] - a[0], b[1] - a[1]];
+                let len2 = d[0] * d[0] + d[1] * d[1];
+                Seg {
+                    a,
+                    d,
+                    inv_len2: if len2 > 0.0 { 1.0 / len2 } else { 0.0 },
+                }
+            })
+            .collect();
         Self {
+            segs,
             path,
             origin: lo,
             cell,
@@ -279,18 +299,17 @@ impl PathIndex {
         for r in 0..=max_ring {
             let (x0, x1, y0, y1) = (ix - r, ix + r, iy - r, iy + r);
             for cyy in y0.max(0)..=y1.min(ny - 1) {
-                let row = cyy * nx;
                 if cyy == y0 || cyy == y1 {
                     for cxx in x0.max(0)..=x1.min(nx - 1) {
-                        self.scan_cell((row + cxx) as usize, p, &mut best_d2, &mut best);
+                        self.scan_cell((cxx, cyy), (fx, fy), p, &mut best_d2, &mut best);
                     }
                 } else {
                     // Inside rows only the two border cells belong to ring r.
                     if x0 >= 0 {
-                        self.scan_cell((row + x0) as usize, p, &mut best_d2, &mut best);
+                        self.scan_cell((x0, cyy), (fx, fy), p, &mut best_d2, &mut best);
                     }
                     if x1 < nx {
-                        self.scan_cell((row + x1) as usize, p, &mut best_d2, &mut best);
+                        self.scan_cell((x1, cyy), (fx, fy), p, &mut best_d2, &mut best);
                     }
                 }
             }
@@ -327,12 +346,35 @@ impl PathIndex {
         self.nearest(p).distance
     }
 
+    /// Checks the segments of cell `(cx, cy)` unless the cell lies farther from `p` than the
+    /// best distance so far (in cell units `fx`, `fy`).
     #[inline]
-    fn scan_cell(&self, c: usize, p: [f64; 2], best_d2: &mut f64, best: &mut Nearest) {
+    fn scan_cell(
+        &self,
+        (cx, cy): (i64, i64),
+        (fx, fy): (f64, f64),
+        p: [f64; 2],
+        best_d2: &mut f64,
+        best: &mut Nearest,
+    ) {
+        let c = (cy * self.nx as i64 + cx) as usize;
         let (s, e) = (self.cell_start[c] as usize, self.cell_start[c + 1] as usize);
+        if s == e {
+            return;
+        }
+        // Distance from p to the cell's box: skip cells that cannot hold a closer point.
+        let gx = (cx as f64 - fx).max(fx - (cx + 1) as f64).max(0.0);
+        let gy = (cy as f64 - fy).max(fy - (cy + 1) as f64).max(0.0);
+        if (gx * gx + gy * gy) * self.cell * self.cell >= *best_d2 {
+            return;
+        }
         for &seg in &self.cell_segments[s..e] {
-            let (a, b) = self.path.segment(seg as usize);
-            let (d2, t, q) = point_segment(p, a, b);
+            let g = &self.segs[seg as usize];
+            let t = (((p[0] - g.a[0]) * g.d[0] + (p[1] - g.a[1]) * g.d[1]) * g.inv_len2)
+                .clamp(0.0, 1.0);
+            let q = [g.a[0] + t * g.d[0], g.a[1] + t * g.d[1]];
+            let (ex, ey) = (p[0] - q[0], p[1] - q[1]);
+            let d2 = ex * ex + ey * ey;
             if d2 < *best_d2 {
                 *best_d2 = d2;
                 *best = Nearest {

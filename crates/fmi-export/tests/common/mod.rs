@@ -93,7 +93,11 @@ pub fn osc_variables() -> Vec<Variable> {
             value_reference: VR_MODE,
             causality: Parameter,
             variability: Fixed,
-            ty: VarType::Enumeration { type_name: "FailMode", items: FAIL_MODES, start: Some(1) },
+            ty: VarType::Enumeration {
+                type_name: "FailMode",
+                items: FAIL_MODES,
+                start: Some(1),
+            },
             description: "failure to inject in do_step".into(),
         },
         Variable {
@@ -101,7 +105,9 @@ pub fn osc_variables() -> Vec<Variable> {
             value_reference: VR_LABEL,
             causality: Parameter,
             variability: Fixed,
-            ty: VarType::String { start: Some("osc & <co>".into()) },
+            ty: VarType::String {
+                start: Some("osc & <co>".into()),
+            },
             description: "a free label".into(),
         },
         Variable {
@@ -216,7 +222,11 @@ impl Model for Osc {
             VR_X0 => self.x0 = value,
             VR_V0 => self.v0 = value,
             VR_FORCE => self.force = value,
-            _ => return Err(format!("no settable Real variable with value reference {vr}")),
+            _ => {
+                return Err(format!(
+                    "no settable Real variable with value reference {vr}"
+                ))
+            }
         }
         Ok(())
     }
@@ -233,7 +243,9 @@ impl Model for Osc {
                 self.mode = value;
                 Ok(())
             }
-            _ => Err(format!("no settable Integer variable with value reference {vr}")),
+            _ => Err(format!(
+                "no settable Integer variable with value reference {vr}"
+            )),
         }
     }
     fn get_boolean(&self, vr: u32) -> ModelResult<bool> {
@@ -295,7 +307,14 @@ impl Model for OscPlus {
         static V: OnceLock<Vec<Variable>> = OnceLock::new();
         V.get_or_init(|| {
             let mut v = osc_variables();
-            v.push(real("extra", 99, Causality::Output, Variability::Continuous, None, None));
+            v.push(real(
+                "extra",
+                99,
+                Causality::Output,
+                Variability::Continuous,
+                None,
+                None,
+            ));
             v
         })
     }
@@ -455,12 +474,23 @@ impl<M: Model> Fmu<M> {
             false,
         );
         assert!(!c.is_null(), "instantiate failed: {:?}", sink.take());
-        Fmu { c, sink, _m: std::marker::PhantomData }
+        Fmu {
+            c,
+            sink,
+            _m: std::marker::PhantomData,
+        }
     }
 
     pub fn setup(&self, t0: f64, stop: Option<f64>) -> fmi2Status {
         unsafe {
-            abi::setup_experiment::<M>(self.c, 0, 0.0, t0, stop.is_some() as c_int, stop.unwrap_or(0.0))
+            abi::setup_experiment::<M>(
+                self.c,
+                0,
+                0.0,
+                t0,
+                stop.is_some() as c_int,
+                stop.unwrap_or(0.0),
+            )
         }
     }
     pub fn enter(&self) -> fmi2Status {
@@ -516,22 +546,33 @@ impl<M: Model> Fmu<M> {
     }
     pub fn get_state(&self) -> fmi2FMUstate {
         let mut st: fmi2FMUstate = std::ptr::null_mut();
-        assert_eq!(unsafe { abi::get_fmu_state::<M>(self.c, &mut st) }, fmi2Status::fmi2OK);
+        assert_eq!(
+            unsafe { abi::get_fmu_state::<M>(self.c, &mut st) },
+            fmi2Status::fmi2OK
+        );
         st
     }
     pub fn set_state(&self, st: fmi2FMUstate) -> fmi2Status {
         unsafe { abi::set_fmu_state::<M>(self.c, st) }
     }
     pub fn free_state(&self, mut st: fmi2FMUstate) {
-        assert_eq!(unsafe { abi::free_fmu_state::<M>(self.c, &mut st) }, fmi2Status::fmi2OK);
+        assert_eq!(
+            unsafe { abi::free_fmu_state::<M>(self.c, &mut st) },
+            fmi2Status::fmi2OK
+        );
         assert!(st.is_null());
     }
     pub fn serialize(&self, st: fmi2FMUstate) -> Vec<u8> {
         let mut n = 0usize;
-        assert_eq!(unsafe { abi::serialized_fmu_state_size::<M>(self.c, st, &mut n) }, fmi2Status::fmi2OK);
+        assert_eq!(
+            unsafe { abi::serialized_fmu_state_size::<M>(self.c, st, &mut n) },
+            fmi2Status::fmi2OK
+        );
         let mut b = vec![0u8; n];
         assert_eq!(
-            unsafe { abi::serialize_fmu_state::<M>(self.c, st, b.as_mut_ptr() as *mut fmi2Byte, n) },
+            unsafe {
+                abi::serialize_fmu_state::<M>(self.c, st, b.as_mut_ptr() as *mut fmi2Byte, n)
+            },
             fmi2Status::fmi2OK
         );
         b
