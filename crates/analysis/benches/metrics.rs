@@ -74,13 +74,6 @@ fn bench(c: &mut Criterion) {
         c.bench_function(&format!("path_deviation_10s_1kHz_{vertices}v"), |bch| {
             bch.iter(|| path_deviation(black_box(&hand), &index))
         });
-        for f in [0.125, 0.25, 0.5, 1.0] {
-            let cell = PathIndex::new(path.clone()).cell_size() * f;
-            let idx = PathIndex::with_cell_size(path.clone(), cell).unwrap();
-            c.bench_function(&format!("TMP_cell_{f}_{vertices}v"), |bch| {
-                bch.iter(|| path_deviation(black_box(&hand), &idx))
-            });
-        }
         // Brute force on a tenth of the samples, for scale.
         c.bench_function(&format!("path_brute_force_1000_samples_{vertices}v"), |bch| {
             bch.iter(|| {

@@ -277,6 +277,36 @@ fn sparc_from_velocity_uses_speed_and_estimator_reuse_is_exact() {
 }
 
 #[test]
+fn sparc_fast_path_equals_full_fft_and_signed_input_matches_python() {
+    // Chirp-z (non-negative input) against the reference's full zero-padded FFT.
+    let mut est = SparcEstimator::new();
+    let p = SparcParams::default();
+    let fs = 1000.0;
+    let noisy: Vec<f64> = (0..10_001)
+        .map(|i| {
+            let t = i as f64 / fs;
+            0.12 + 0.05 * (2.0 * PI * 0.2 * t).sin() + 0.01 * (2.0 * PI * 3.7 * t).sin().abs()
+        })
+        .collect();
+    for x in [noisy, min_jerk_speed(1.0, 1.0, fs), reference_gaussian()] {
+        let fast = est.sparc(&x, fs, &p).unwrap();
+        let full = est.sparc_full_fft(&x, fs, &p).unwrap();
+        assert!((fast.value - full.value).abs() < 1e-11, "{} vs {}", fast.value, full.value);
+        assert_eq!((fast.cutoff_hz, fast.nfft), (full.cutoff_hz, full.nfft));
+    }
+    // A signed signal takes the full FFT; reference value from the Python transcription:
+    // x = sin(2 pi 1.3 t) + 0.3 sin(2 pi 4.1 t), t = arange(3000)/1000 -> -4.522913818274922.
+    let x: Vec<f64> = (0..3000)
+        .map(|i| {
+            let t = i as f64 / fs;
+            (2.0 * PI * 1.3 * t).sin() + 0.3 * (2.0 * PI * 4.1 * t).sin()
+        })
+        .collect();
+    let s = est.sparc(&x, fs, &p).unwrap();
+    assert!((s.value - -4.522913818274922).abs() < 1e-10, "{}", s.value);
+}
+
+#[test]
 fn sparc_rejects_bad_input() {
     let p = SparcParams::default();
     assert!(matches!(

@@ -199,7 +199,8 @@ fn run_trajectory_example_writes_the_ellipse() {
     assert!(a * c - b * b > 0.0, "conic is not an ellipse: {q:?}");
     let mean = (a + c) / 2.0;
     let dev = (((a - c) / 2.0).powi(2) + b * b).sqrt();
-    let (l_small, l_big) = (mean - dev, mean + dev);
+    // Both eigenvalues share the sign of the form (negative when the origin is outside).
+    let (l_small, l_big) = ((mean.abs() - dev), (mean.abs() + dev));
     let ecc = (1.0 - l_small / l_big).sqrt();
     assert!((ecc - 0.94).abs() < 1e-6, "eccentricity {ecc}");
     let speeds: Vec<f64> = rows.iter().map(|r| r[3].hypot(r[4])).collect();

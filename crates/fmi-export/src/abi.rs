@@ -346,7 +346,7 @@ pub unsafe fn setup_experiment<M: Model>(
             }
             let stop = (stop_time_defined != 0).then_some(stop_time);
             if let Some(s) = stop {
-                if !(s >= start_time) {
+                if s.partial_cmp(&start_time) == Some(std::cmp::Ordering::Less) || s.is_nan() {
                     return inst.error(&format!(
                         "fmi2SetupExperiment: stopTime {s} is before startTime {start_time}"
                     ));

@@ -190,7 +190,7 @@ impl<M: Model> Instance<M> {
     /// `c` must be NULL or point to readable memory of at least an `Instance<M>`'s size that
     /// was returned by `instantiate::<M>` and not freed.
     pub unsafe fn from_ptr<'a>(c: fmi2Component) -> Option<&'a mut Instance<M>> {
-        if c.is_null() || (c as usize) % std::mem::align_of::<Instance<M>>() != 0 {
+        if c.is_null() || !c.cast::<Instance<M>>().is_aligned() {
             return None;
         }
         let inst = unsafe { &mut *(c as *mut Instance<M>) };

@@ -47,7 +47,7 @@ impl<M: Model> StateHandle<M> {
     /// # Safety
     /// `p` must be NULL or a pointer returned by this layer for model `M` and not yet freed.
     pub unsafe fn from_ptr<'a>(p: *mut std::ffi::c_void) -> Option<&'a mut StateHandle<M>> {
-        if p.is_null() || (p as usize) % std::mem::align_of::<StateHandle<M>>() != 0 {
+        if p.is_null() || !p.cast::<StateHandle<M>>().is_aligned() {
             return None;
         }
         let h = unsafe { &mut *(p as *mut StateHandle<M>) };

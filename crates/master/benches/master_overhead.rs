@@ -116,6 +116,7 @@ fn trajectory(c: &mut Criterion) {
         });
     }
     let path = fmu_path();
+    let recorded: Vec<String> = OUTPUTS.iter().map(|n| format!("trajectory.{n}")).collect();
     let desc = endless(
         SystemDescription::new(H, 1.0)
             .unit(UnitSpec::fmu("trajectory", &path))

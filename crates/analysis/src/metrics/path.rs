@@ -160,17 +160,19 @@ pub struct PathIndex {
     ny: usize,
     /// `cell_start[c]..cell_start[c + 1]` indexes `cell_segments` for cell `c = iy * nx + ix`.
     cell_start: Vec<u32>,
-    cell_segments: Vec<u32>,
-    /// Segments with their inverse squared length, so a query divides nowhere.
-    segs: Vec<Seg>,
+    /// The segments of each cell, stored in cell order (copied, so a query reads memory
+    /// sequentially) with their inverse squared length (so a query divides nowhere).
+    cell_segments: Vec<Seg>,
 }
 
-/// A segment from `a` along `d`, with `inv_len2 = 1 / |d|^2` (0 for a zero-length segment).
+/// Segment `index` from `a` along `d`, with `inv_len2 = 1 / |d|^2` (0 for a zero-length
+/// segment).
 #[derive(Debug, Clone, Copy)]
 struct Seg {
     a: [f64; 2],
     d: [f64; 2],
     inv_len2: f64,
+    index: usize,
 }
 
 impl PathIndex {
@@ -229,33 +231,33 @@ impl PathIndex {
         for c in 0..ncell {
             counts[c + 1] += counts[c];
         }
-        let mut fill = counts.clone();
-        let mut cell_segments = vec![0u32; counts[ncell] as usize];
-        for i in 0..nseg {
-            let (a, b) = path.segment(i);
-            let (ix0, ix1, iy0, iy1) = cell_range(a, b);
-            for iy in iy0..=iy1 {
-                for ix in ix0..=ix1 {
-                    let c = iy * nx + ix;
-                    cell_segments[fill[c] as usize] = i as u32;
-                    fill[c] += 1;
-                }
-            }
-        }
-        let segs = (0..nseg)
-            .map(|i| {
-                let (a, b) = path.segment(i);
+        let segs: Vec<Seg> = (0..nseg)
+            .map(|index| {
+                let (a, b) = path.segment(index);
                 let d = [b[0] - a[0], b[1] - a[1]];
                 let len2 = d[0] * d[0] + d[1] * d[1];
                 Seg {
                     a,
                     d,
                     inv_len2: if len2 > 0.0 { 1.0 / len2 } else { 0.0 },
+                    index,
                 }
             })
             .collect();
+        let mut fill = counts.clone();
+        let mut cell_segments = vec![segs[0]; counts[ncell] as usize];
+        for i in 0..nseg {
+            let (a, b) = path.segment(i);
+            let (ix0, ix1, iy0, iy1) = cell_range(a, b);
+            for iy in iy0..=iy1 {
+                for ix in ix0..=ix1 {
+                    let c = iy * nx + ix;
+                    cell_segments[fill[c] as usize] = segs[i];
+                    fill[c] += 1;
+                }
+            }
+        }
         Self {
-            segs,
             path,
             origin: lo,
             cell,
@@ -368,8 +370,7 @@ impl PathIndex {
         if (gx * gx + gy * gy) * self.cell * self.cell >= *best_d2 {
             return;
         }
-        for &seg in &self.cell_segments[s..e] {
-            let g = &self.segs[seg as usize];
+        for g in &self.cell_segments[s..e] {
             let t = (((p[0] - g.a[0]) * g.d[0] + (p[1] - g.a[1]) * g.d[1]) * g.inv_len2)
                 .clamp(0.0, 1.0);
             let q = [g.a[0] + t * g.d[0], g.a[1] + t * g.d[1]];
@@ -380,7 +381,7 @@ impl PathIndex {
                 *best = Nearest {
                     distance: 0.0,
                     point: q,
-                    segment: seg as usize,
+                    segment: g.index,
                     t,
                 };
             }

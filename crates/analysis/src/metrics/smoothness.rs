@@ -69,11 +69,96 @@ pub fn sparc_from_velocity(
 }
 
 /// Computes SPARC repeatedly, keeping FFT plans and buffers between calls (one per thread).
+///
+/// Only the bins up to the cut-off enter SPARC (about 2 600 of 262 144 for 10 s at 1 kHz),
+/// so for a non-negative signal such as a speed the estimator evaluates just those bins of
+/// the zero-padded spectrum with Bluestein's chirp-z transform (three FFTs of about the
+/// signal's length instead of one of 16 times it), and normalises by the DC bin, which is
+/// the spectrum's maximum for a non-negative signal (|X_k| <= sum |x| = X_0). Signals with
+/// negative samples take the full zero-padded FFT, as the reference does.
 pub struct SparcEstimator {
     planner: FftPlanner<f64>,
-    plan: Option<Arc<dyn Fft<f64>>>,
+    full: Option<FullFft>,
+    chirp: Option<ChirpZ>,
+    mags: Vec<f64>,
+}
+
+/// The reference path: the whole zero-padded FFT.
+struct FullFft {
+    plan: Arc<dyn Fft<f64>>,
     buffer: Vec<Complex<f64>>,
     scratch: Vec<Complex<f64>>,
+}
+
+/// Bluestein chirp-z evaluation of bins `0..k` of the `m`-point DFT of `n` samples.
+struct ChirpZ {
+    n: usize,
+    k: usize,
+    m: usize,
+    /// `w[j] = exp(-i pi j^2 / m)`.
+    w: Vec<Complex<f64>>,
+    /// FFT of the chirp filter.
+    b_hat: Vec<Complex<f64>>,
+    fwd: Arc<dyn Fft<f64>>,
+    inv: Arc<dyn Fft<f64>>,
+    a: Vec<Complex<f64>>,
+    scratch: Vec<Complex<f64>>,
+}
+
+/// `exp(-i pi j^2 / m)`, with `j^2` reduced modulo `2 m` in integers so the phase stays
+/// exact for large `j`.
+fn chirp(j: usize, m: usize) -> Complex<f64> {
+    let r = (j as u128 * j as u128) % (2 * m as u128);
+    Complex::from_polar(1.0, -std::f64::consts::PI * r as f64 / m as f64)
+}
+
+impl ChirpZ {
+    fn new(planner: &mut FftPlanner<f64>, n: usize, k: usize, m: usize) -> Self {
+        let l = (n + k - 1).next_power_of_two();
+        let w: Vec<Complex<f64>> = (0..n.max(k)).map(|j| chirp(j, m)).collect();
+        let fwd = planner.plan_fft_forward(l);
+        let inv = planner.plan_fft_inverse(l);
+        let mut scratch = vec![
+            Complex::default();
+            fwd.get_inplace_scratch_len()
+                .max(inv.get_inplace_scratch_len())
+        ];
+        let mut b_hat = vec![Complex::default(); l];
+        for j in 0..k {
+            b_hat[j] = w[j].conj();
+        }
+        for j in 1..n {
+            b_hat[l - j] = w[j].conj();
+        }
+        fwd.process_with_scratch(&mut b_hat, &mut scratch);
+        Self {
+            n,
+            k,
+            m,
+            w,
+            b_hat,
+            fwd,
+            inv,
+            a: vec![Complex::default(); l],
+            scratch,
+        }
+    }
+
+    /// Magnitudes |X_0| .. |X_{k-1}| of `x` zero-padded to `m` points, into `out`.
+    fn magnitudes(&mut self, x: &[f64], out: &mut Vec<f64>) {
+        let l = self.a.len();
+        for (j, a) in self.a.iter_mut().enumerate() {
+            *a = if j < self.n { self.w[j] * x[j] } else { Complex::default() };
+        }
+        self.fwd.process_with_scratch(&mut self.a, &mut self.scratch);
+        for (a, b) in self.a.iter_mut().zip(&self.b_hat) {
+            *a *= b;
+        }
+        self.inv.process_with_scratch(&mut self.a, &mut self.scratch);
+        // X_k = w_k a_k / l and |w_k| = 1.
+        out.clear();
+        out.extend(self.a[..self.k].iter().map(|a| a.norm() / l as f64));
+    }
 }
 
 impl Default for SparcEstimator {
@@ -85,7 +170,8 @@ impl Default for SparcEstimator {
 impl std::fmt::Debug for SparcEstimator {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("SparcEstimator")
-            .field("nfft", &self.buffer.len())
+            .field("full_nfft", &self.full.as_ref().map(|p| p.buffer.len()))
+            .field("chirp_len", &self.chirp.as_ref().map(|c| c.a.len()))
             .finish()
     }
 }
@@ -95,9 +181,9 @@ impl SparcEstimator {
     pub fn new() -> Self {
         Self {
             planner: FftPlanner::new(),
-            plan: None,
-            buffer: Vec::new(),
-            scratch: Vec::new(),
+            full: None,
+            chirp: None,
+            mags: Vec::new(),
         }
     }
 
@@ -113,6 +199,27 @@ impl SparcEstimator {
         speed: &[f64],
         sample_rate_hz: f64,
         params: &SparcParams,
+    ) -> Result<Sparc> {
+        self.compute(speed, sample_rate_hz, params, false)
+    }
+
+    /// As [`SparcEstimator::sparc`] but always through the full zero-padded FFT, exactly the
+    /// reference's computation; for checking the fast path.
+    pub fn sparc_full_fft(
+        &mut self,
+        speed: &[f64],
+        sample_rate_hz: f64,
+        params: &SparcParams,
+    ) -> Result<Sparc> {
+        self.compute(speed, sample_rate_hz, params, true)
+    }
+
+    fn compute(
+        &mut self,
+        speed: &[f64],
+        sample_rate_hz: f64,
+        params: &SparcParams,
+        force_full: bool,
     ) -> Result<Sparc> {
         check_series("speed", speed, 2)?;
         check_positive("sample_rate_hz", sample_rate_hz)?;
@@ -138,36 +245,56 @@ impl SparcEstimator {
                 got: params.pad_level.to_string(),
             });
         }
-        let nfft = speed.len().next_power_of_two() << params.pad_level;
-        if self.buffer.len() != nfft || self.plan.is_none() {
-            let plan = self.planner.plan_fft_forward(nfft);
-            self.scratch = vec![Complex::default(); plan.get_inplace_scratch_len()];
-            self.buffer = vec![Complex::default(); nfft];
-            self.plan = Some(plan);
-        }
-        for (b, &s) in self.buffer.iter_mut().zip(speed) {
-            *b = Complex::new(s, 0.0);
-        }
-        self.buffer[speed.len()..].fill(Complex::default());
-        let plan = self.plan.as_ref().expect("plan set above");
-        plan.process_with_scratch(&mut self.buffer, &mut self.scratch);
-
-        // The input is real, so |X| is symmetric: the maximum over 0..=nfft/2 is the maximum
-        // over all bins, as the reference takes it.
-        let half = &self.buffer[..=nfft / 2];
-        let max = half.iter().map(|c| c.norm()).fold(0.0_f64, f64::max);
+        let n = speed.len();
+        let nfft = n.next_power_of_two() << params.pad_level;
+        // Frequencies as the reference forms them: k * (fs / nfft), kept while <= cut-off.
+        let df = sample_rate_hz / nfft as f64;
+        let n_sel = (0..=nfft / 2)
+            .take_while(|&k| k as f64 * df <= params.max_cutoff_hz)
+            .count();
+        let non_negative = speed.iter().all(|&v| v >= 0.0);
+        let use_chirp = !force_full && non_negative && (n + n_sel - 1).next_power_of_two() < nfft;
+        let max = if use_chirp {
+            let fits = self
+                .chirp
+                .as_ref()
+                .is_some_and(|c| (c.n, c.k, c.m) == (n, n_sel, nfft));
+            if !fits {
+                self.chirp = Some(ChirpZ::new(&mut self.planner, n, n_sel, nfft));
+            }
+            let cz = self.chirp.as_mut().expect("chirp-z set above");
+            cz.magnitudes(speed, &mut self.mags);
+            self.mags[0]
+        } else {
+            if self.full.as_ref().is_none_or(|f| f.buffer.len() != nfft) {
+                let plan = self.planner.plan_fft_forward(nfft);
+                self.full = Some(FullFft {
+                    scratch: vec![Complex::default(); plan.get_inplace_scratch_len()],
+                    buffer: vec![Complex::default(); nfft],
+                    plan,
+                });
+            }
+            let full = self.full.as_mut().expect("full FFT set above");
+            for (b, &s) in full.buffer.iter_mut().zip(speed) {
+                *b = Complex::new(s, 0.0);
+            }
+            full.buffer[n..].fill(Complex::default());
+            full.plan.process_with_scratch(&mut full.buffer, &mut full.scratch);
+            // The input is real, so |X| is symmetric: the maximum over 0..=nfft/2 is the
+            // maximum over all bins, as the reference takes it.
+            let half = &full.buffer[..=nfft / 2];
+            self.mags.clear();
+            self.mags.extend(half[..n_sel].iter().map(|c| c.norm()));
+            half.iter().map(|c| c.norm()).fold(0.0_f64, f64::max)
+        };
         if max <= 0.0 {
             return Err(AnalysisError::Degenerate {
                 what: "SPARC".into(),
                 reason: "the speed profile is zero everywhere".into(),
             });
         }
-        // Frequencies as the reference forms them: k * (fs / nfft), kept while <= cut-off.
-        let df = sample_rate_hz / nfft as f64;
-        let n_sel = (0..=nfft / 2)
-            .take_while(|&k| k as f64 * df <= params.max_cutoff_hz)
-            .count();
-        let mag = |k: usize| half[k].norm() / max;
+        let mags = &self.mags;
+        let mag = |k: usize| mags[k] / max;
         let first = (0..n_sel).find(|&k| mag(k) >= params.amplitude_threshold);
         let last = (0..n_sel).rev().find(|&k| mag(k) >= params.amplitude_threshold);
         let (Some(first), Some(last)) = (first, last) else {
@@ -181,12 +308,11 @@ impl SparcEstimator {
         };
         let f0 = first as f64 * df;
         let f1 = last as f64 * df;
-        let width = f1 - f0;
+        let dfn = df / (f1 - f0);
         let mut arc = 0.0;
         let mut prev = mag(first);
         for k in first + 1..=last {
             let m = mag(k);
-            let dfn = df / width;
             arc += (dfn * dfn + (m - prev) * (m - prev)).sqrt();
             prev = m;
         }
