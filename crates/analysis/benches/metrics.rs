@@ -75,13 +75,16 @@ fn bench(c: &mut Criterion) {
             bch.iter(|| path_deviation(black_box(&hand), &index))
         });
         // Brute force on a tenth of the samples, for scale.
-        c.bench_function(&format!("path_brute_force_1000_samples_{vertices}v"), |bch| {
-            bch.iter(|| {
-                (0..1000)
-                    .map(|i| path.nearest_brute_force(hand.point(i * 10)).distance)
-                    .sum::<f64>()
-            })
-        });
+        c.bench_function(
+            &format!("path_brute_force_1000_samples_{vertices}v"),
+            |bch| {
+                bch.iter(|| {
+                    (0..1000)
+                        .map(|i| path.nearest_brute_force(hand.point(i * 10)).distance)
+                        .sum::<f64>()
+                })
+            },
+        );
     }
     c.bench_function("sparc_10s_1kHz_fresh_planner", |bch| {
         bch.iter(|| sparc(black_box(&speed), FS, &params).unwrap())

@@ -20,7 +20,11 @@ fn ellipse(n: usize, wobble: f64, phase: f64) -> Vec<[f64; 2]> {
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let out = PathBuf::from(std::env::args().nth(1).unwrap_or_else(|| "demo-figures".into()));
+    let out = PathBuf::from(
+        std::env::args()
+            .nth(1)
+            .unwrap_or_else(|| "demo-figures".into()),
+    );
     std::fs::create_dir_all(&out)?;
     let subjects = [
         "unimpaired",
@@ -49,7 +53,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         panel_size: (360, 420),
     };
     save_svg_and_png(&grid, &out.join("trajectories_grid"))?;
-    save_svg_and_png(&TrajectoryFigure::single(panels[4].clone()), &out.join("trajectory_one"))?;
+    save_svg_and_png(
+        &TrajectoryFigure::single(panels[4].clone()),
+        &out.join("trajectory_one"),
+    )?;
     let values = |c: f64| -> Vec<Vec<f64>> {
         (0..7)
             .map(|s| {

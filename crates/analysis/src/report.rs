@@ -150,7 +150,11 @@ pub fn fmt_fixed(x: f64, decimals: usize) -> String {
 
 /// `"mean ± sd"` with `decimals` digits each.
 pub fn fmt_mean_sd(mean: f64, sd: f64, decimals: usize) -> String {
-    format!("{} ± {}", fmt_fixed(mean, decimals), fmt_fixed(sd, decimals))
+    format!(
+        "{} ± {}",
+        fmt_fixed(mean, decimals),
+        fmt_fixed(sd, decimals)
+    )
 }
 
 /// `x` with `sig` significant digits (fixed notation between 1e-3 and 1e6, scientific
@@ -371,7 +375,11 @@ pub fn parse_csv(text: &str, source: &str) -> Result<(Vec<String>, Vec<Vec<Strin
         got: "an empty file".into(),
     })?;
     let rows: Vec<Vec<String>> = it.collect();
-    if let Some((i, r)) = rows.iter().enumerate().find(|(_, r)| r.len() != header.len()) {
+    if let Some((i, r)) = rows
+        .iter()
+        .enumerate()
+        .find(|(_, r)| r.len() != header.len())
+    {
         return Err(AnalysisError::InvalidParameter {
             name: source.into(),
             expected: format!("{} fields per row like the header", header.len()),
@@ -408,7 +416,11 @@ pub fn read_trials_csv(path: &Path) -> Result<Vec<TrialRecord>> {
                 let s = &r[idx[k]];
                 s.parse::<f64>()
                     .map_err(|_| AnalysisError::InvalidParameter {
-                        name: format!("{source}: row {} column {}", ri + 1, TrialRecord::COLUMNS[k]),
+                        name: format!(
+                            "{source}: row {} column {}",
+                            ri + 1,
+                            TrialRecord::COLUMNS[k]
+                        ),
                         expected: "a number".into(),
                         got: format!("`{s}`"),
                     })
@@ -417,7 +429,11 @@ pub fn read_trials_csv(path: &Path) -> Result<Vec<TrialRecord>> {
                 let s = &r[idx[k]];
                 s.parse::<u64>()
                     .map_err(|_| AnalysisError::InvalidParameter {
-                        name: format!("{source}: row {} column {}", ri + 1, TrialRecord::COLUMNS[k]),
+                        name: format!(
+                            "{source}: row {} column {}",
+                            ri + 1,
+                            TrialRecord::COLUMNS[k]
+                        ),
                         expected: "a non-negative integer".into(),
                         got: format!("`{s}`"),
                     })
@@ -443,9 +459,7 @@ pub fn read_trials_csv(path: &Path) -> Result<Vec<TrialRecord>> {
                 robot_work_resist_j: num(12)?,
                 peak_motor_torque_nm: num(13)?,
                 sim_time_s: num(14)?,
-                controller: controller
-                    .map(|c| r[c].clone())
-                    .filter(|s| !s.is_empty()),
+                controller: controller.map(|c| r[c].clone()).filter(|s| !s.is_empty()),
             })
         })
         .collect()
@@ -502,11 +516,13 @@ pub fn read_columns_csv(path: &Path) -> Result<(Vec<String>, Vec<Vec<f64>>)> {
     let mut cols = vec![Vec::with_capacity(rows.len()); header.len()];
     for (ri, r) in rows.iter().enumerate() {
         for (j, s) in r.iter().enumerate() {
-            let v = s.parse::<f64>().map_err(|_| AnalysisError::InvalidParameter {
-                name: format!("{source}: row {} column {}", ri + 1, header[j]),
-                expected: "a number".into(),
-                got: format!("`{s}`"),
-            })?;
+            let v = s
+                .parse::<f64>()
+                .map_err(|_| AnalysisError::InvalidParameter {
+                    name: format!("{source}: row {} column {}", ri + 1, header[j]),
+                    expected: "a number".into(),
+                    got: format!("`{s}`"),
+                })?;
             cols[j].push(v);
         }
     }

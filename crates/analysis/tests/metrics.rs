@@ -64,7 +64,10 @@ fn rmse_rejects_mismatched_lengths_and_bad_samples() {
 // ---------- path distance ----------
 
 fn circle(r: f64, n: usize) -> Polyline {
-    Polyline::from_fn(n, true, |s| [r * (2.0 * PI * s).cos(), r * (2.0 * PI * s).sin()]).unwrap()
+    Polyline::from_fn(n, true, |s| {
+        [r * (2.0 * PI * s).cos(), r * (2.0 * PI * s).sin()]
+    })
+    .unwrap()
 }
 
 #[test]
@@ -90,7 +93,10 @@ fn grid_search_equals_brute_force_everywhere() {
     let b = a * (1.0f64 - 0.94 * 0.94).sqrt();
     let paths = vec![
         Polyline::from_fn(3000, true, |s| {
-            [0.05 + b * (2.0 * PI * s).cos(), 0.45 + a * (2.0 * PI * s).sin()]
+            [
+                0.05 + b * (2.0 * PI * s).cos(),
+                0.45 + a * (2.0 * PI * s).sin(),
+            ]
         })
         .unwrap(),
         Polyline::from_fn(777, false, |s| [0.3 * s, 0.01 * (20.0 * s).sin()]).unwrap(),
@@ -103,9 +109,15 @@ fn grid_search_equals_brute_force_everywhere() {
             // Near the path, inside the bounding box, and far outside it.
             let scale = [0.005, 0.1, 2.0][k % 3];
             let v = path.vertices()[k % path.vertices().len()];
-            let p = [v[0] + rng.uniform(-scale, scale), v[1] + rng.uniform(-scale, scale)];
+            let p = [
+                v[0] + rng.uniform(-scale, scale),
+                v[1] + rng.uniform(-scale, scale),
+            ];
             let fast = index.nearest(p);
             let slow = path.nearest_brute_force(p);
+            // A hint anywhere on the path changes nothing but the speed.
+            let hinted = index.nearest_with_hint(p, (k * 37) % path.segment_count());
+            assert!((hinted.distance - slow.distance).abs() <= 1e-15);
             assert!(
                 (fast.distance - slow.distance).abs() <= 1e-15,
                 "p {p:?}: grid {} brute {}",
@@ -114,7 +126,10 @@ fn grid_search_equals_brute_force_everywhere() {
             );
             // The reported point is on the path at the reported distance.
             let (s0, s1) = path.segment(fast.segment);
-            let q = [s0[0] + fast.t * (s1[0] - s0[0]), s0[1] + fast.t * (s1[1] - s0[1])];
+            let q = [
+                s0[0] + fast.t * (s1[0] - s0[0]),
+                s0[1] + fast.t * (s1[1] - s0[1]),
+            ];
             assert!((q[0] - fast.point[0]).abs() < 1e-15 && (q[1] - fast.point[1]).abs() < 1e-15);
             let d = (p[0] - q[0]).hypot(p[1] - q[1]);
             assert!((d - fast.distance).abs() < 1e-14);
@@ -228,8 +243,16 @@ fn sparc_of_minimum_jerk_reach_matches_python_reimplementation() {
     assert!((a.value - -1.4024260629108705).abs() < 1e-10, "{}", a.value);
     assert!((b.value - -1.4024260629108702).abs() < 1e-10, "{}", b.value);
     // Adaptive cut-off: 1.64794921875 Hz (bin 27 of 16384 at 1 kHz) in the reference.
-    assert!((a.cutoff_hz - 1.64794921875).abs() < 1e-12, "{}", a.cutoff_hz);
-    assert!((b.cutoff_hz - 0.823974609375).abs() < 1e-12, "{}", b.cutoff_hz);
+    assert!(
+        (a.cutoff_hz - 1.64794921875).abs() < 1e-12,
+        "{}",
+        a.cutoff_hz
+    );
+    assert!(
+        (b.cutoff_hz - 0.823974609375).abs() < 1e-12,
+        "{}",
+        b.cutoff_hz
+    );
 }
 
 #[test]
@@ -291,7 +314,12 @@ fn sparc_fast_path_equals_full_fft_and_signed_input_matches_python() {
     for x in [noisy, min_jerk_speed(1.0, 1.0, fs), reference_gaussian()] {
         let fast = est.sparc(&x, fs, &p).unwrap();
         let full = est.sparc_full_fft(&x, fs, &p).unwrap();
-        assert!((fast.value - full.value).abs() < 1e-11, "{} vs {}", fast.value, full.value);
+        assert!(
+            (fast.value - full.value).abs() < 1e-11,
+            "{} vs {}",
+            fast.value,
+            full.value
+        );
         assert_eq!((fast.cutoff_hz, fast.nfft), (full.cutoff_hz, full.nfft));
     }
     // A signed signal takes the full FFT; reference value from the Python transcription:
@@ -449,12 +477,28 @@ fn robot_work_of_a_spring_and_a_damper() {
     let zero = vec![0.0; n];
     // Spring F = -k x: it gives back what it takes, k A^2 / 2 each quarter: k A^2 each way.
     let fx: Vec<f64> = time.iter().map(|t| -k * a * t.sin()).collect();
-    let w = robot_work(&time, &series("force", &fx, &zero), &series("v", &vx, &zero)).unwrap();
-    assert!((w.assistive_j - k * a * a).abs() < 1e-6 * k * a * a, "{w:?}");
-    assert!((w.resistive_j - k * a * a).abs() < 1e-6 * k * a * a, "{w:?}");
+    let w = robot_work(
+        &time,
+        &series("force", &fx, &zero),
+        &series("v", &vx, &zero),
+    )
+    .unwrap();
+    assert!(
+        (w.assistive_j - k * a * a).abs() < 1e-6 * k * a * a,
+        "{w:?}"
+    );
+    assert!(
+        (w.resistive_j - k * a * a).abs() < 1e-6 * k * a * a,
+        "{w:?}"
+    );
     // Damper F = -c v: only resistance, c A^2 pi.
     let fx: Vec<f64> = vx.iter().map(|v| -c * v).collect();
-    let w = robot_work(&time, &series("force", &fx, &zero), &series("v", &vx, &zero)).unwrap();
+    let w = robot_work(
+        &time,
+        &series("force", &fx, &zero),
+        &series("v", &vx, &zero),
+    )
+    .unwrap();
     assert_eq!(w.assistive_j, 0.0);
     assert!((w.resistive_j - c * a * a * PI).abs() < 1e-6, "{w:?}");
 }

@@ -29,7 +29,10 @@ fn panel(title: &str) -> TrajectoryPanel {
 fn ink(buf: &[u8], size: (u32, u32), y0: u32, y1: u32) -> f64 {
     let w = size.0 as usize;
     let rows = &buf[y0 as usize * w * 3..y1 as usize * w * 3];
-    let dark = rows.chunks(3).filter(|p| p.iter().any(|&c| c < 200)).count();
+    let dark = rows
+        .chunks(3)
+        .filter(|p| p.iter().any(|&c| c < 200))
+        .count();
     dark as f64 / (rows.len() / 3) as f64
 }
 
@@ -38,14 +41,24 @@ fn trajectory_grid_renders_svg_and_png_with_text() {
     let dir = tempfile::tempdir().unwrap();
     let fig = TrajectoryFigure {
         title: "FML: traced hand paths".into(),
-        panels: vec![panel("unimpaired"), panel("spasticity"), panel("flexion synergy")],
+        panels: vec![
+            panel("unimpaired"),
+            panel("spasticity"),
+            panel("flexion synergy"),
+        ],
         columns: 2,
         panel_size: (420, 360),
     };
     assert_eq!(fig.size(), (840, 760));
     let [svg, png] = save_svg_and_png(&fig, &dir.path().join("fig6")).unwrap();
     let svg_text = std::fs::read_to_string(&svg).unwrap();
-    for label in ["FML: traced hand paths", "spasticity", "x (mm)", "y (mm)", "planned"] {
+    for label in [
+        "FML: traced hand paths",
+        "spasticity",
+        "x (mm)",
+        "y (mm)",
+        "planned",
+    ] {
         assert!(svg_text.contains(label), "svg lacks {label}");
     }
     let png_bytes = std::fs::read(&png).unwrap();
@@ -63,10 +76,22 @@ fn trajectory_grid_renders_svg_and_png_with_text() {
 #[test]
 fn spread_and_grouped_bars_render() {
     let dir = tempfile::tempdir().unwrap();
-    let subjects = ["unimpaired", "weak mild", "weak mod", "weak sev", "spastic", "flex syn", "ext syn"];
+    let subjects = [
+        "unimpaired",
+        "weak mild",
+        "weak mod",
+        "weak sev",
+        "spastic",
+        "flex syn",
+        "ext syn",
+    ];
     let values = |c: f64| -> Vec<Vec<f64>> {
         (0..7)
-            .map(|s| (0..10).map(|t| c + 0.3 * s as f64 + 0.05 * ((t * 7 + s) % 5) as f64).collect())
+            .map(|s| {
+                (0..10)
+                    .map(|t| c + 0.3 * s as f64 + 0.05 * ((t * 7 + s) % 5) as f64)
+                    .collect()
+            })
             .collect()
     };
     let spread = SpreadFigure {

@@ -19,7 +19,9 @@ fn markdown_table_layout() {
     let c = MarkdownTable::new(&["a", "b"])
         .with_align(vec![Align::Center, Align::Left])
         .unwrap();
-    assert!(c.to_markdown().starts_with("| a   | b   |\n| :-: | :-- |\n"));
+    assert!(c
+        .to_markdown()
+        .starts_with("| a   | b   |\n| :-: | :-- |\n"));
     assert!(MarkdownTable::new(&["a"]).with_align(vec![]).is_err());
 }
 
@@ -87,7 +89,10 @@ fn trials_csv_errors_name_the_problem() {
     text = text.replace(",9.5,", ",nine,");
     std::fs::write(&path, &text).unwrap();
     let err = read_trials_csv(&path).unwrap_err().to_string();
-    assert!(err.contains("max_deviation_mm") && err.contains("nine"), "{err}");
+    assert!(
+        err.contains("max_deviation_mm") && err.contains("nine"),
+        "{err}"
+    );
     std::fs::write(&path, "condition,subject\nfml,x\n").unwrap();
     let err = read_trials_csv(&path).unwrap_err().to_string();
     assert!(err.contains("trial"), "{err}");

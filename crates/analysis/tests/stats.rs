@@ -56,7 +56,11 @@ fn papers_reported_f_gives_its_p_value() {
     assert!(close(p, 0.4793587825981544, 1e-9), "{p}");
     assert!((f_critical(0.05, 1, 12).unwrap() - 4.747).abs() < 5e-4);
     // scipy: f.ppf(0.99, 3, 20) = 4.938193382310538
-    assert!(close(f_critical(0.01, 3, 20).unwrap(), 4.938193382310538, 1e-9));
+    assert!(close(
+        f_critical(0.01, 3, 20).unwrap(),
+        4.938193382310538,
+        1e-9
+    ));
     let r = anova_one_way_alpha(&[&A, &B], 0.01).unwrap();
     assert!(r.f_crit > 9.0 && r.alpha == 0.01);
 }
@@ -67,7 +71,11 @@ fn descriptive_statistics_match_numpy() {
     // scipy.stats.sem 0.19436506316151003.
     assert!(close(mean(&G1).unwrap(), 3.266666666666667, 1e-15));
     assert!(close(sample_std(&G1).unwrap(), 0.4760952285695233, 1e-14));
-    assert!(close(standard_error(&G1).unwrap(), 0.19436506316151003, 1e-14));
+    assert!(close(
+        standard_error(&G1).unwrap(),
+        0.19436506316151003,
+        1e-14
+    ));
     // numpy for A: 2.8814285714285717, 0.29941212241260207, 0.11316714506025337
     let s = Summary::of(&A).unwrap();
     assert!(close(s.mean, 2.8814285714285717, 1e-15));

@@ -117,6 +117,7 @@ pub struct VirtualArm {
     shortfall: [f64; 2],
     tau_muscle: [f64; 2],
     so_iterations: u32,
+    newton_iterations: u64,
 }
 
 fn check(v: f64, name: &str, lo: f64, hi: f64) -> Result<(), SettingsError> {
@@ -213,6 +214,7 @@ impl VirtualArm {
             shortfall: [0.0; 2],
             tau_muscle: [0.0; 2],
             so_iterations: 0,
+            newton_iterations: 0,
             model,
         };
         arm.set_posture(arm.q, [0.0; 2], &vec![0.0; n]);
@@ -279,6 +281,10 @@ impl VirtualArm {
     /// Newton iterations of the last static optimisation.
     pub fn so_iterations(&self) -> u32 {
         self.so_iterations
+    }
+    /// Total Newton iterations of the fibre solves so far (a cost diagnostic).
+    pub fn newton_iterations(&self) -> u64 {
+        self.newton_iterations
     }
     /// The seed.
     pub fn seed(&self) -> u64 {
@@ -594,6 +600,7 @@ impl VirtualArm {
             let l = p.length(self.q);
             let guess = 2.0 * self.x[i] - self.x_prev[i];
             let s = muscle::implicit_fibre_step(c, self.act[i], self.fce_scale[i], l, self.x[i], guess, h);
+            self.newton_iterations += s.iterations as u64;
             self.x_prev[i] = self.x[i];
             self.vfib[i] = (s.x - self.x[i]) / h;
             self.x[i] = s.x;

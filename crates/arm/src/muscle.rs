@@ -168,8 +168,9 @@ pub struct FibreSolve {
     pub iterations: u32,
 }
 
-/// Newton tolerance on the fibre length (L_CEopt) and the iteration cap.
-pub const NEWTON_TOL: f64 = 1e-9;
+/// Newton tolerance on the fibre-length step (L_CEopt) and the iteration cap. A step below it
+/// is applied and ends the solve: Newton's error after it is O(step^2) ~ 1e-12.
+pub const NEWTON_TOL: f64 = 1e-6;
 pub const NEWTON_MAX: u32 = 8;
 
 /// Force-balance residual R(x) = fibre-side force along the tendon - tendon force (normalised)

@@ -94,7 +94,9 @@ impl StaticOptimizer {
                 let ai = clip(z, lb[i], ub[i]);
                 g[0] += c[0] * ai;
                 g[1] += c[1] * ai;
-                if z > lb[i] && z < ub[i] {
+                // A muscle exactly at a bound counts as free: a valid element of the generalised
+                // Jacobian, and it keeps the first step from y = 0 (every z = 0 = lb) finite.
+                if z >= lb[i] && z <= ub[i] {
                     h[0][0] += c[0] * c[0];
                     h[0][1] += c[0] * c[1];
                     h[1][1] += c[1] * c[1];
@@ -125,9 +127,16 @@ impl StaticOptimizer {
                 t *= 0.5;
             }
             if !accepted {
-                // No decrease possible at double precision: y is optimal to rounding.
-                converged = true;
-                break;
+                // Fall back to a gradient step of length 1/L, L = sum |A_i|^2 + eps (a Lipschitz
+                // bound of the dual gradient): it always decreases the dual objective.
+                let l: f64 = cols.iter().map(|c| c[0] * c[0] + c[1] * c[1]).sum::<f64>() + eps;
+                let yt = [y[0] - g[0] / l, y[1] - g[1] / l];
+                if Self::objective(cols, lb, ub, b, eps, yt) >= f0 {
+                    // No decrease possible at double precision: y is optimal to rounding.
+                    converged = true;
+                    break;
+                }
+                y = yt;
             }
         }
         let mut made = [0.0; 2];

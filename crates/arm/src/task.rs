@@ -73,9 +73,9 @@ impl Ellipse {
         let sp = |t: f64| (a * a * t.sin().powi(2) + b * b * t.cos().powi(2)).sqrt();
         let mut t = self.theta[k] + (s - self.arc[k]) / sp(self.theta[k]);
         // Newton on s(theta) = s with the table as the start.
-        for _ in 0..3 {
+        for _ in 0..2 {
             let mut sk = self.arc[k];
-            let (t0, n) = (self.theta[k], 8);
+            let (t0, n) = (self.theta[k], 2);
             let h = (t - t0) / n as f64;
             for j in 0..n {
                 let x = t0 + j as f64 * h;
@@ -97,19 +97,29 @@ impl Ellipse {
         }
     }
 
-    /// Distance (m) from a point to the ellipse (to the nearest point of the dense table's
-    /// polyline; the chord error is below 1e-7 m).
+    /// Distance (m) from a point to the ellipse: nearest table vertex by a coarse scan, then the
+    /// nearest point on the dense polyline around it (chord error below 1e-7 m).
     pub fn path_distance(&self, p: [f64; 2]) -> f64 {
+        const COARSE: usize = 32;
+        let d2 = |k: usize| {
+            let c = self.point(self.theta[k % N_TABLE]);
+            (c[0] - p[0]).powi(2) + (c[1] - p[1]).powi(2)
+        };
+        let mut kbest = 0;
+        for k in (0..N_TABLE).step_by(COARSE) {
+            if d2(k) < d2(kbest) {
+                kbest = k;
+            }
+        }
         let mut best = f64::INFINITY;
-        let mut prev = self.point(self.theta[0]);
-        for k in 1..=N_TABLE {
-            let cur = self.point(self.theta[k]);
-            let d = [cur[0] - prev[0], cur[1] - prev[1]];
-            let w = [p[0] - prev[0], p[1] - prev[1]];
+        for j in 0..4 * COARSE {
+            let k = (kbest + N_TABLE - 2 * COARSE + j) % N_TABLE;
+            let a = self.point(self.theta[k]);
+            let b = self.point(self.theta[k + 1]);
+            let d = [b[0] - a[0], b[1] - a[1]];
+            let w = [p[0] - a[0], p[1] - a[1]];
             let s = ((w[0] * d[0] + w[1] * d[1]) / (d[0] * d[0] + d[1] * d[1])).clamp(0.0, 1.0);
-            let e = [w[0] - s * d[0], w[1] - s * d[1]];
-            best = best.min(e[0] * e[0] + e[1] * e[1]);
-            prev = cur;
+            best = best.min((w[0] - s * d[0]).powi(2) + (w[1] - s * d[1]).powi(2));
         }
         best.sqrt()
     }

@@ -82,6 +82,9 @@ fn feasible_torques_match_clarabel_and_are_reproduced_to_1e6() {
         let truth: Vec<f64> = (0..n).map(|i| lb[i] + (ub[i] - lb[i]) * rng.uniform().powi(3)).collect();
         let b = [0, 1].map(|j| cols.iter().zip(&truth).map(|(c, a)| c[j] * a).sum::<f64>());
         let mut a = vec![0.0; n];
+        if trial % 2 == 0 {
+            so.reset(); // cold start (y = 0: every muscle exactly at a zero lower bound)
+        }
         let r = so.solve(&cols, b, &lb, &ub, &mut a);
         assert!(r.converged, "trial {trial}");
         for i in 0..n {

@@ -12,11 +12,23 @@
 //!
 //! Frames and units: SI; table frame with origin at robot axis A, x to the subject's right,
 //! y away from the subject; joint angles measured from +x, counter-clockwise positive.
+pub mod admittance;
+pub mod assist_as_needed;
 pub mod controller;
+pub mod ellipse_path;
 pub mod impedance;
+pub mod path;
+pub mod pd;
 pub mod rng;
 pub mod robot_model;
+pub mod task_space;
 
+pub use admittance::{AdmittanceController, AdmittanceGains};
+pub use assist_as_needed::{AanGains, AssistAsNeededController};
 pub use controller::{Controller, ControllerInput, ControllerOutput, Reference};
+pub use ellipse_path::EllipsePath;
+pub use path::{PathController, PathGains};
+pub use pd::{PdController, PdGains};
+pub use task_space::{EstimatorGains, TaskSpaceCore};
 pub use impedance::{ImpedanceController, ImpedanceGains, ImpedanceMode};
 pub use robot_model::{Geometry, KinematicsError, LumpedDynamics, RobotModel};

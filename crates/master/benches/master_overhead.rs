@@ -120,14 +120,7 @@ fn trajectory(c: &mut Criterion) {
     let desc = endless(
         SystemDescription::new(H, 1.0)
             .unit(UnitSpec::fmu("trajectory", &path))
-            .record_all(
-                OUTPUTS
-                    .iter()
-                    .map(|n| format!("trajectory.{n}"))
-                    .collect::<Vec<_>>()
-                    .iter()
-                    .map(String::as_str),
-            ),
+            .record_all(recorded.iter().map(String::as_str)),
     );
     let registry = ModelRegistry::new().with::<TrajectoryFmu>();
     let mut backends = vec![("master_in_process", Backend::InProcess)];

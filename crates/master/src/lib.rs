@@ -38,3 +38,13 @@ pub use simulation::Simulation;
 pub use summary::{IterationStats, RunSummary};
 pub use system::{AlgorithmSpec, Connection, InputHold, ParamValue, SystemDescription, UnitSpec};
 pub use unit::{Causality, ScalarKind, Unit, Variability, VariableInfo};
+
+/// Simulations move to worker threads; loaded FMUs are shared between them.
+#[allow(dead_code)]
+fn assert_thread_safety() {
+    fn send<T: Send>() {}
+    fn send_sync<T: Send + Sync>() {}
+    send::<Simulation>();
+    send::<Loader>();
+    send_sync::<std::sync::Arc<Fmu>>();
+}

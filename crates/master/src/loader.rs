@@ -71,7 +71,8 @@ pub enum Backend {
 }
 
 /// Builds simulations; caches unpacked FMUs so that repeated runs load each archive once.
-#[derive(Default)]
+/// Cloning shares the cache (e.g. one clone per worker thread of a batch run).
+#[derive(Clone, Default)]
 pub struct Loader {
     registry: ModelRegistry,
     default_backend: Backend,

@@ -16,6 +16,14 @@
 //! 4. the output force on the hand is `-impulse / h`: exactly the mean of the force the
 //!    robot applied to itself over the step it just took, which the arm then uses for its
 //!    next step (action = reaction across the step; see FINDINGS.md, coupling).
+//!
+//! External mode (a controller FMU): the sensors are not read at the control instants but
+//! once at the end of each step (and at initialisation), which is exactly the sample a
+//! built-in law would take at the first control instant of the next step; the outputs
+//! (`encoder_theta`, `omega_est`, `force_sensor`) publish it, the controller FMU steps
+//! before the robot and computes `tau_external`, which the robot applies over the next step.
+//! With the control period equal to the communication step this reproduces the built-in
+//! law's trajectory bit for bit (tested in `pulsr-fmu-models`).
 
 use crate::actuator::{ActuatorParams, Actuators};
 use crate::params::RobotParams;
@@ -24,18 +32,50 @@ use crate::sensors::{EncoderParams, ForceSensor, ForceSensorParams, VelocityEsti
 use crate::strap::{HandState, StrapParams};
 use pulsr_controllers::robot_model::solve2;
 use pulsr_controllers::{
-    Controller, ControllerInput, ControllerOutput, ImpedanceController, ImpedanceGains,
-    ImpedanceMode, Reference, RobotModel,
+    AanGains, AdmittanceController, AdmittanceGains, AssistAsNeededController, Controller,
+    ControllerInput, ControllerOutput, EstimatorGains, ImpedanceController, ImpedanceGains,
+    ImpedanceMode, PathController, PathGains, PdController, PdGains, Reference, RobotModel,
 };
 use serde::{Deserialize, Serialize};
 
 /// Who commands the motors.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum ControlMode {
-    /// The built-in impedance controller in the given mode.
+    /// The built-in impedance controller in the given mode (gains: [`PulsrConfig::gains`]).
     Impedance(ImpedanceMode),
-    /// Torques come from the `tau_external` inputs (a controller FMU).
+    /// Torques (and FES) come from the `tau_external` (`fes_external`) inputs: a controller
+    /// FMU. The sensors are then sampled once per communication step, at its end, so that
+    /// the controller can act on them before the robot's next step (see
+    /// [`PulsrSystem::step`]).
     External,
+    /// Built-in admittance law ([`LawGains::admittance`]).
+    Admittance,
+    /// Built-in assist-as-needed law ([`LawGains::aan`]).
+    AssistAsNeeded,
+    /// Built-in path (tunnel) law ([`LawGains::path`]).
+    Path,
+    /// Built-in PD position law ([`LawGains::pd`]).
+    Pd,
+}
+
+/// Gains of the built-in laws other than the impedance law. Their joint-state observer,
+/// friction compensation and singularity threshold are the impedance gains'
+/// (`observer_bandwidth`, `friction_compensation`, `singular_sin`, `velocity_lag`).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct LawGains {
+    pub admittance: AdmittanceGains,
+    pub aan: AanGains,
+    pub path: PathGains,
+    pub pd: PdGains,
+}
+
+impl LawGains {
+    pub fn validate(&self) -> Result<(), String> {
+        self.admittance.validate()?;
+        self.aan.validate()?;
+        self.path.validate()?;
+        self.pd.validate()
+    }
 }
 
 /// What force the robot reports to the arm for its next step.
@@ -48,33 +88,73 @@ pub enum ForceOutput {
     RecomputedAtEnd,
 }
 
-/// Built-in control laws (more laws join this enum).
+/// Built-in control laws.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub enum BuiltinController {
     Impedance(ImpedanceController),
+    Admittance(AdmittanceController),
+    AssistAsNeeded(AssistAsNeededController),
+    Path(PathController),
+    Pd(PdController),
+}
+
+/// Dispatch to the law inside.
+macro_rules! each_law {
+    ($self:expr, $c:ident => $e:expr) => {
+        match $self {
+            BuiltinController::Impedance($c) => $e,
+            BuiltinController::Admittance($c) => $e,
+            BuiltinController::AssistAsNeeded($c) => $e,
+            BuiltinController::Path($c) => $e,
+            BuiltinController::Pd($c) => $e,
+        }
+    };
+}
+
+impl BuiltinController {
+    /// The law `config.control` selects, configured from `config` exactly as the robot's
+    /// built-in controller is (`None` in external mode). The controller's robot model is
+    /// `config.controller_model` or the true one; with `compensate_velocity_lag` the
+    /// velocity lag is `control_period / 2 + velocity_filter_tau`. A standalone controller
+    /// FMU builds its law through this function too, so both run the same law.
+    pub fn from_config(config: &PulsrConfig) -> Result<Option<Self>, String> {
+        let model = config.controller_model.unwrap_or(config.robot.model());
+        let mut gains = config.gains;
+        if config.compensate_velocity_lag {
+            gains.velocity_lag = 0.5 * config.control_period + config.velocity_filter_tau;
+        }
+        let est = EstimatorGains::from(&gains);
+        let l = &config.laws;
+        Ok(Some(match config.control {
+            ControlMode::External => return Ok(None),
+            ControlMode::Impedance(mode) => {
+                Self::Impedance(ImpedanceController::new(model, mode, gains)?)
+            }
+            ControlMode::Admittance => {
+                Self::Admittance(AdmittanceController::new(model, est, l.admittance)?)
+            }
+            ControlMode::AssistAsNeeded => {
+                Self::AssistAsNeeded(AssistAsNeededController::new(model, est, l.aan)?)
+            }
+            ControlMode::Path => Self::Path(PathController::new(model, est, l.path)?),
+            ControlMode::Pd => Self::Pd(PdController::new(model, est, l.pd)?),
+        }))
+    }
 }
 
 impl Controller for BuiltinController {
     fn name(&self) -> &'static str {
-        match self {
-            BuiltinController::Impedance(c) => c.name(),
-        }
+        each_law!(self, c => c.name())
     }
     fn reset(&mut self, input: &ControllerInput) {
-        match self {
-            BuiltinController::Impedance(c) => c.reset(input),
-        }
+        each_law!(self, c => c.reset(input))
     }
     #[inline]
     fn update(&mut self, input: &ControllerInput, dt: f64) -> ControllerOutput {
-        match self {
-            BuiltinController::Impedance(c) => c.update(input, dt),
-        }
+        each_law!(self, c => c.update(input, dt))
     }
     fn near_singular(&self) -> bool {
-        match self {
-            BuiltinController::Impedance(c) => c.near_singular(),
-        }
+        each_law!(self, c => c.near_singular())
     }
 }
 
@@ -86,7 +166,10 @@ pub struct PulsrConfig {
     /// The controller's model of the robot; `None` = the true model.
     pub controller_model: Option<RobotModel>,
     pub control: ControlMode,
+    /// Gains of the impedance law; its estimator settings serve every built-in law.
     pub gains: ImpedanceGains,
+    /// Gains of the other built-in laws.
+    pub laws: LawGains,
     /// Compensate the velocity estimator's delay in the controller (sets the gains'
     /// `velocity_lag` from the estimator's filter and the control period).
     pub compensate_velocity_lag: bool,
@@ -110,6 +193,7 @@ impl Default for PulsrConfig {
             controller_model: None,
             control: ControlMode::Impedance(ImpedanceMode::Fml),
             gains: ImpedanceGains::paper(),
+            laws: LawGains::default(),
             compensate_velocity_lag: true,
             strap: StrapParams::default(),
             actuators: ActuatorParams::default(),
@@ -131,6 +215,7 @@ impl PulsrConfig {
             m.dynamics.validate()?;
         }
         self.gains.validate()?;
+        self.laws.validate()?;
         self.strap.validate()?;
         self.actuators.validate()?;
         self.encoder.validate()?;
@@ -165,6 +250,8 @@ pub struct StepInputs {
     pub reference: Reference,
     /// Motor torque commands used in external mode (N m).
     pub tau_external: [f64; 2],
+    /// FES level used in external mode (clipped to 0..1).
+    pub fes_external: f64,
     /// An extra force pushed directly on B (N), e.g. a test's known force profile; the
     /// force sensor measures it with the strap force.
     pub push: [f64; 2],
@@ -213,6 +300,11 @@ pub struct PulsrSystem {
     velocity: VelocityEstimator,
     force_sensor: ForceSensor,
     controller: Option<BuiltinController>,
+    /// External mode: the sensor sample taken at the end of the last step (the start of
+    /// the next), which the outputs publish for the controller FMU.
+    presample: Option<ControllerInput>,
+    /// External mode: the push of the last step (held into the end-of-step sample).
+    push_prev: [f64; 2],
     /// Hand input at the start of the coming step.
     hand_prev: HandState,
     /// Current motor commands (held between control instants).
@@ -241,20 +333,7 @@ impl PulsrSystem {
     pub fn new(config: PulsrConfig) -> Result<Self, String> {
         config.validate()?;
         let true_model = config.robot.model();
-        let controller = match config.control {
-            ControlMode::Impedance(mode) => {
-                let mut gains = config.gains;
-                if config.compensate_velocity_lag {
-                    gains.velocity_lag = 0.5 * config.control_period + config.velocity_filter_tau;
-                }
-                Some(BuiltinController::Impedance(ImpedanceController::new(
-                    config.controller_model.unwrap_or(true_model),
-                    mode,
-                    gains,
-                )?))
-            }
-            ControlMode::External => None,
-        };
+        let controller = BuiltinController::from_config(&config)?;
         let g = &config.robot.geometry;
         let q = g
             .inverse([0.0, g.radius_at(0.5 * (g.phi_min + g.phi_max))])
@@ -265,6 +344,8 @@ impl PulsrSystem {
             velocity: VelocityEstimator::new(config.velocity_filter_tau),
             force_sensor: ForceSensor::new(config.force_sensor),
             controller,
+            presample: None,
+            push_prev: [0.0; 2],
             hand_prev: HandState::default(),
             command: ControllerOutput::default(),
             tau_applied: [0.0; 2],
@@ -340,7 +421,59 @@ impl PulsrSystem {
         self.outputs.saturated = [false; 2];
         self.outputs.over_rating = [false; 2];
         self.refresh_state_outputs(false);
+        self.presample = None;
+        self.push_prev = [0.0; 2];
+        if self.config.control == ControlMode::External {
+            self.presample(reference);
+        }
         Ok(())
+    }
+
+    /// External mode: samples the sensors now, at the end of a step (= the start of the
+    /// next), exactly as the built-in controller samples them at the first control instant
+    /// of the next step (same state, same hand, the last step's push, same noise stream),
+    /// and publishes the reading in the outputs. A controller FMU stepped between this
+    /// robot's steps thus sees what a built-in law would see, with no extra delay.
+    fn presample(&mut self, reference: Reference) {
+        let kin = self.plant.kinematics();
+        let strap = self.config.strap;
+        let hand = self.hand_prev;
+        let fs = if strap.attached {
+            strap.force_on_robot(kin.x, kin.v, hand.pos, hand.vel)
+        } else {
+            [0.0; 2]
+        };
+        let fb = [fs[0] + self.push_prev[0], fs[1] + self.push_prev[1]];
+        let t = self.time;
+        let dt = if self.presample.is_none() {
+            self.config.control_period
+        } else {
+            (t - self.last_sample_time).max(1e-12)
+        };
+        let force = self.force_sensor.read(fb);
+        let theta = self.encoder_angles();
+        let omega = self.velocity.update(theta, dt);
+        self.last_sample_time = t;
+        self.presample = Some(ControllerInput {
+            time: t,
+            theta,
+            omega,
+            force,
+            reference,
+        });
+        self.outputs.omega_est = omega;
+        self.outputs.force_sensor = force;
+    }
+
+    /// External mode: the sensor sample published at the end of the last step (the
+    /// controller FMU's input for the coming step); `None` in the built-in modes.
+    pub fn external_sample(&self) -> Option<&ControllerInput> {
+        self.presample.as_ref()
+    }
+
+    /// The built-in law, if any.
+    pub fn controller(&self) -> Option<&BuiltinController> {
+        self.controller.as_ref()
     }
 
     /// Sets the joint state directly (tests, FMU state restore).
@@ -466,6 +599,10 @@ impl PulsrSystem {
         self.outputs.saturated = saturated;
         self.outputs.over_rating = self.actuators.over_rating;
         self.refresh_state_outputs(singular_ctrl);
+        if self.config.control == ControlMode::External {
+            self.push_prev = push;
+            self.presample(inp.reference);
+        }
         Ok(())
     }
 
@@ -473,6 +610,19 @@ impl PulsrSystem {
     #[inline]
     /// `f_true` is the force on B (N) at this instant (strap plus push).
     fn control(&mut self, t: f64, dt: f64, f_true: [f64; 2], inp: &StepInputs, hold: f64) {
+        let held = self.config.control_period.max(hold);
+        if self.controller.is_none() {
+            // external mode: the sensors were sampled at the end of the last step
+            self.command = ControllerOutput {
+                tau: inp.tau_external,
+                fes: inp.fes_external.clamp(0.0, 1.0),
+            };
+            if !self.command.fes.is_finite() {
+                self.command.fes = 0.0;
+            }
+            self.tau_applied = self.actuators.apply(self.command.tau, held);
+            return;
+        }
         let force = self.force_sensor.read(f_true);
         let theta = self.encoder_angles();
         let omega = self.velocity.update(theta, dt);
@@ -484,15 +634,10 @@ impl PulsrSystem {
             force,
             reference: inp.reference,
         };
-        self.command = match &mut self.controller {
-            Some(c) => c.update(&input, dt),
-            None => ControllerOutput {
-                tau: inp.tau_external,
-                fes: 0.0,
-            },
-        };
+        if let Some(c) = &mut self.controller {
+            self.command = c.update(&input, dt);
+        }
         self.command.fes = self.command.fes.clamp(0.0, 1.0);
-        let held = self.config.control_period.max(hold);
         self.tau_applied = self.actuators.apply(self.command.tau, held);
         self.outputs.omega_est = omega;
         self.outputs.force_sensor = force;

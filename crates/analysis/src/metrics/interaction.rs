@@ -67,7 +67,13 @@ pub fn robot_work(
         return Err(AnalysisError::InvalidParameter {
             name: "time".into(),
             expected: "strictly increasing instants".into(),
-            got: format!("time[{}] = {} after time[{}] = {}", i + 1, time[i + 1], i, time[i]),
+            got: format!(
+                "time[{}] = {} after time[{}] = {}",
+                i + 1,
+                time[i + 1],
+                i,
+                time[i]
+            ),
         });
     }
     let power = |i: usize| {
@@ -108,5 +114,8 @@ pub fn robot_work(
 pub fn peak_motor_torque(tau1: &[f64], tau2: &[f64]) -> Result<f64> {
     check_series("tau1", tau1, 1)?;
     check_series("tau2", tau2, 1)?;
-    Ok(tau1.iter().chain(tau2).fold(0.0, |m: f64, t| m.max(t.abs())))
+    Ok(tau1
+        .iter()
+        .chain(tau2)
+        .fold(0.0, |m: f64, t| m.max(t.abs())))
 }

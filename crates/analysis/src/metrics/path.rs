@@ -246,13 +246,14 @@ impl PathIndex {
             .collect();
         let mut fill = counts.clone();
         let mut cell_segments = vec![segs[0]; counts[ncell] as usize];
-        for i in 0..nseg {
-            let (a, b) = path.segment(i);
+        for seg in &segs {
+            // The same end points as the counting pass, so both passes pick the same cells.
+            let (a, b) = path.segment(seg.index);
             let (ix0, ix1, iy0, iy1) = cell_range(a, b);
             for iy in iy0..=iy1 {
                 for ix in ix0..=ix1 {
                     let c = iy * nx + ix;
-                    cell_segments[fill[c] as usize] = segs[i];
+                    cell_segments[fill[c] as usize] = *seg;
                     fill[c] += 1;
                 }
             }
@@ -281,6 +282,57 @@ impl PathIndex {
     /// Nearest point of the path to `p` (m, table frame). Exact: equals
     /// [`Polyline::nearest_brute_force`] up to ties.
     pub fn nearest(&self, p: [f64; 2]) -> Nearest {
+        self.nearest_from(p, None)
+    }
+
+    /// As [`PathIndex::nearest`], starting from a guess: the segment nearest to the previous
+    /// sample of a trajectory. A short walk along the path from there gives a tight first
+    /// bound, so the grid search skips most cells; the result is still exact.
+    pub fn nearest_with_hint(&self, p: [f64; 2], hint_segment: usize) -> Nearest {
+        self.nearest_from(p, Some(hint_segment))
+    }
+
+    /// Squared distance to segment `i` and the nearest point on it.
+    #[inline]
+    fn seg_d2(&self, p: [f64; 2], i: usize) -> (f64, Nearest) {
+        let (a, b) = self.path.segment(i);
+        let (d2, t, q) = point_segment(p, a, b);
+        (
+            d2,
+            Nearest {
+                distance: 0.0,
+                point: q,
+                segment: i,
+                t,
+            },
+        )
+    }
+
+    /// Walks from segment `start` towards smaller distances (both directions, wrapping on a
+    /// closed path) and returns the local minimum found.
+    fn walk(&self, p: [f64; 2], start: usize) -> (f64, Nearest) {
+        let nseg = self.path.segment_count();
+        let start = start.min(nseg - 1);
+        let mut best = self.seg_d2(p, start);
+        for dir in [1usize, nseg - 1] {
+            let mut i = start;
+            for _ in 0..nseg.min(64) {
+                let j = (i + dir) % nseg;
+                if !self.path.is_closed() && ((dir == 1 && j == 0) || (dir != 1 && i == 0)) {
+                    break;
+                }
+                let cand = self.seg_d2(p, j);
+                if cand.0 >= best.0 {
+                    break;
+                }
+                best = cand;
+                i = j;
+            }
+        }
+        best
+    }
+
+    fn nearest_from(&self, p: [f64; 2], hint: Option<usize>) -> Nearest {
         // Cell coordinates of p, possibly outside the grid.
         let fx = (p[0] - self.origin[0]) / self.cell;
         let fy = (p[1] - self.origin[1]) / self.cell;
@@ -290,12 +342,17 @@ impl PathIndex {
         // Clamp the start cell into the grid (p far outside starts at the border).
         let ix = (cx as i64).clamp(0, nx - 1);
         let iy = (cy as i64).clamp(0, ny - 1);
-        let mut best_d2 = f64::INFINITY;
-        let mut best = Nearest {
-            distance: f64::INFINITY,
-            point: self.path.vertices()[0],
-            segment: 0,
-            t: 0.0,
+        let (mut best_d2, mut best) = match hint {
+            Some(h) => self.walk(p, h),
+            None => (
+                f64::INFINITY,
+                Nearest {
+                    distance: f64::INFINITY,
+                    point: self.path.vertices()[0],
+                    segment: 0,
+                    t: 0.0,
+                },
+            ),
         };
         let max_ring = (ix.max(nx - 1 - ix)).max(iy.max(ny - 1 - iy));
         for r in 0..=max_ring {

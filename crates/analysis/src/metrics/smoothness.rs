@@ -148,13 +148,19 @@ impl ChirpZ {
     fn magnitudes(&mut self, x: &[f64], out: &mut Vec<f64>) {
         let l = self.a.len();
         for (j, a) in self.a.iter_mut().enumerate() {
-            *a = if j < self.n { self.w[j] * x[j] } else { Complex::default() };
+            *a = if j < self.n {
+                self.w[j] * x[j]
+            } else {
+                Complex::default()
+            };
         }
-        self.fwd.process_with_scratch(&mut self.a, &mut self.scratch);
+        self.fwd
+            .process_with_scratch(&mut self.a, &mut self.scratch);
         for (a, b) in self.a.iter_mut().zip(&self.b_hat) {
             *a *= b;
         }
-        self.inv.process_with_scratch(&mut self.a, &mut self.scratch);
+        self.inv
+            .process_with_scratch(&mut self.a, &mut self.scratch);
         // X_k = w_k a_k / l and |w_k| = 1.
         out.clear();
         out.extend(self.a[..self.k].iter().map(|a| a.norm() / l as f64));
@@ -279,7 +285,8 @@ impl SparcEstimator {
                 *b = Complex::new(s, 0.0);
             }
             full.buffer[n..].fill(Complex::default());
-            full.plan.process_with_scratch(&mut full.buffer, &mut full.scratch);
+            full.plan
+                .process_with_scratch(&mut full.buffer, &mut full.scratch);
             // The input is real, so |X| is symmetric: the maximum over 0..=nfft/2 is the
             // maximum over all bins, as the reference takes it.
             let half = &full.buffer[..=nfft / 2];
@@ -296,7 +303,9 @@ impl SparcEstimator {
         let mags = &self.mags;
         let mag = |k: usize| mags[k] / max;
         let first = (0..n_sel).find(|&k| mag(k) >= params.amplitude_threshold);
-        let last = (0..n_sel).rev().find(|&k| mag(k) >= params.amplitude_threshold);
+        let last = (0..n_sel)
+            .rev()
+            .find(|&k| mag(k) >= params.amplitude_threshold);
         let (Some(first), Some(last)) = (first, last) else {
             return Err(AnalysisError::Degenerate {
                 what: "SPARC".into(),

@@ -33,11 +33,18 @@ pub struct PathDeviation {
 }
 
 /// Path RMSE, mean and maximum deviation of `hand` from the indexed path, with exact
-/// point-to-segment distances (m).
+/// point-to-segment distances (m). Each sample's search starts from the previous sample's
+/// nearest segment, which only speeds it up.
 pub fn path_deviation(hand: &PlanarSeries<'_>, path: &PathIndex) -> PathDeviation {
     let (mut sum2, mut sum, mut max, mut max_index) = (0.0, 0.0, 0.0_f64, 0);
+    let mut hint = None;
     for (i, p) in hand.points().enumerate() {
-        let d = path.distance(p);
+        let nearest = match hint {
+            Some(h) => path.nearest_with_hint(p, h),
+            None => path.nearest(p),
+        };
+        hint = Some(nearest.segment);
+        let d = nearest.distance;
         sum2 += d * d;
         sum += d;
         if d > max {

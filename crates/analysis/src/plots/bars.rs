@@ -106,7 +106,9 @@ impl ValueFormatter<f64> for CategoryAxis {
 
 /// Fixed sideways offsets (fraction of the bar half width) for the trial dots.
 fn jitter(i: usize) -> f64 {
-    const PATTERN: [f64; 10] = [0.0, 0.5, -0.5, 0.25, -0.25, 0.75, -0.75, 0.125, -0.375, 0.625];
+    const PATTERN: [f64; 10] = [
+        0.0, 0.5, -0.5, 0.25, -0.25, 0.75, -0.75, 0.125, -0.375, 0.625,
+    ];
     PATTERN[i % PATTERN.len()]
 }
 
@@ -166,13 +168,11 @@ where
         ])
         .map_err(plot_err)?;
     chart
-        .draw_series(finite(values).into_iter().enumerate().map(|(i, v)| {
-            Circle::new(
-                (x + jitter(i) * half_width * 0.7, v),
-                2,
-                colour.filled(),
-            )
-        }))
+        .draw_series(
+            finite(values).into_iter().enumerate().map(|(i, v)| {
+                Circle::new((x + jitter(i) * half_width * 0.7, v), 2, colour.filled())
+            }),
+        )
         .map_err(plot_err)?;
     Ok(())
 }
@@ -254,7 +254,9 @@ impl Figure for GroupedBarFigure {
                 .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())
                 .map_err(plot_err)?
                 .label(&series.name)
-                .legend(move |(x, y)| Rectangle::new([(x, y - 6), (x + 14, y + 6)], colour.mix(0.55).filled()));
+                .legend(move |(x, y)| {
+                    Rectangle::new([(x, y - 6), (x + 14, y + 6)], colour.mix(0.55).filled())
+                });
         }
         chart
             .configure_series_labels()

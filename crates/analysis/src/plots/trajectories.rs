@@ -60,7 +60,12 @@ const Y_LABEL_AREA: u32 = 58;
 
 /// Bounding box (mm) of all points of a panel: (min x, max x, min y, max y).
 fn bounds_mm(panel: &TrajectoryPanel) -> Option<[f64; 4]> {
-    let mut b = [f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY];
+    let mut b = [
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+    ];
     for p in panel.reference.iter().chain(panel.traces.iter().flatten()) {
         if p[0].is_finite() && p[1].is_finite() {
             b[0] = b[0].min(p[0] * 1e3);
@@ -151,7 +156,9 @@ impl Figure for TrajectoryFigure {
                 ))
                 .map_err(plot_err)?
                 .label("planned")
-                .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], BLACK.mix(0.45).stroke_width(3)));
+                .legend(|(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 18, y)], BLACK.mix(0.45).stroke_width(3))
+                });
             for (i, trace) in panel.traces.iter().enumerate() {
                 let colour = PALETTE[i % (PALETTE.len() - 1)].mix(0.75);
                 chart

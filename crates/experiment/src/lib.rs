@@ -1,0 +1,13 @@
+//! The experiments of the source paper (and later ones), run with the co-simulation master
+//! over the packaged FMUs or in-process: trial systems, a parallel deterministic runner,
+//! metrics, statistics, figures and the report.
+
+pub mod paper;
+pub mod runner;
+pub mod setup;
+pub mod trial;
+pub mod write;
+
+pub use paper::{run_paper, PaperOptions, PaperRun};
+pub use setup::Condition;
+pub use trial::{Models, TrialSpec};

@@ -1,0 +1,150 @@
+//! The paper's experiment: conditions fml, tc and tc-long-links, ten trials of each of the
+//! seven subjects, and everything it writes (trials.csv, traces/, anova.json, figures/,
+//! report.md).
+
+use crate::runner::{run_plan, TrialFailure};
+use crate::setup::{self, trial_seed, Condition};
+use crate::trial::{Models, Signature, TrialOutcome, TrialSpec};
+use crate::write::{write_outputs, Outputs};
+use std::path::PathBuf;
+use std::time::Instant;
+
+/// Options of `pulsr-sim experiment paper`.
+#[derive(Debug, Clone)]
+pub struct PaperOptions {
+    /// Output directory (created).
+    pub out: PathBuf,
+    /// Master seed from which every trial's seed derives.
+    pub seed: u64,
+    /// Worker threads (0: all cores).
+    pub jobs: usize,
+    /// Trials per subject and condition.
+    pub trials: u32,
+    /// Subjects to run (names from [`setup::SUBJECTS`]).
+    pub subjects: Vec<String>,
+    /// Conditions to run.
+    pub conditions: Vec<Condition>,
+    /// Revolutions of the ellipse per trial.
+    pub laps: f64,
+    /// FMUs (and where) or in-process models.
+    pub models: Models,
+    /// Show a progress bar.
+    pub progress: bool,
+}
+
+impl PaperOptions {
+    /// The paper's full experiment writing to `out`, with FMUs from `fmu_dir`.
+    pub fn paper(out: PathBuf, fmu_dir: PathBuf) -> Self {
+        PaperOptions {
+            out,
+            seed: 1,
+            jobs: 0,
+            trials: 10,
+            subjects: setup::SUBJECTS.iter().map(|s| s.to_string()).collect(),
+            conditions: Condition::ALL.to_vec(),
+            laps: setup::LAPS,
+            models: Models::Fmus(fmu_dir),
+            progress: false,
+        }
+    }
+
+    /// Checks names and ranges, naming the bad input.
+    pub fn check(&self) -> Result<(), String> {
+        for s in &self.subjects {
+            if !setup::SUBJECTS.contains(&s.as_str()) {
+                return Err(format!(
+                    "unknown subject '{s}': expected one of {}",
+                    setup::SUBJECTS.join(", ")
+                ));
+            }
+        }
+        if self.subjects.is_empty() || self.conditions.is_empty() || self.trials == 0 {
+            return Err("nothing to run: give at least one subject, condition and trial".into());
+        }
+        if !(self.laps > 0.0 && self.laps <= 100.0) {
+            return Err(format!("--laps must be in (0, 100], got {}", self.laps));
+        }
+        if let Models::Fmus(dir) = &self.models {
+            crate::trial::check_fmu_dir(dir)?;
+        }
+        Ok(())
+    }
+
+    /// Every trial, in condition, subject, trial order.
+    pub fn plan(&self) -> Vec<TrialSpec> {
+        let mut plan = Vec::new();
+        for &condition in &self.conditions {
+            for subject in &self.subjects {
+                for trial in 0..self.trials {
+                    plan.push(TrialSpec {
+                        condition,
+                        subject: subject.clone(),
+                        trial,
+                        seed: trial_seed(self.seed, subject, trial),
+                        laps: self.laps,
+                    });
+                }
+            }
+        }
+        plan
+    }
+}
+
+/// What a run of the experiment produced.
+#[derive(Debug)]
+pub struct PaperRun {
+    pub outcomes: Vec<TrialOutcome>,
+    pub failures: Vec<TrialFailure>,
+    pub wall_time_s: f64,
+}
+
+/// Runs the experiment and writes its outputs; failed trials are listed in the result (and
+/// in the report), the others are still written.
+pub fn run_paper(opts: &PaperOptions) -> Result<PaperRun, String> {
+    opts.check()?;
+    std::fs::create_dir_all(&opts.out)
+        .map_err(|e| format!("cannot create output directory {}: {e}", opts.out.display()))?;
+    let start = Instant::now();
+    let plan = opts.plan();
+    let results = run_plan(&plan, &opts.models, opts.jobs, opts.progress)?;
+    let mut outcomes = Vec::new();
+    let mut failures = Vec::new();
+    for r in results {
+        match r {
+            Ok(o) => outcomes.push(o),
+            Err(f) => failures.push(f),
+        }
+    }
+    let wall_time_s = start.elapsed().as_secs_f64();
+    write_outputs(&Outputs {
+        opts,
+        outcomes: &outcomes,
+        failures: &failures,
+        wall_time_s,
+    })?;
+    Ok(PaperRun {
+        outcomes,
+        failures,
+        wall_time_s,
+    })
+}
+
+/// Mean of a signature field over the outcomes of one condition and subject.
+pub fn mean_signature(
+    outcomes: &[TrialOutcome],
+    condition: &str,
+    subject: &str,
+    f: impl Fn(&Signature) -> f64,
+) -> f64 {
+    let v: Vec<f64> = outcomes
+        .iter()
+        .filter(|o| o.record.condition == condition && o.record.subject == subject)
+        .map(|o| f(&o.signature))
+        .filter(|x| x.is_finite())
+        .collect();
+    if v.is_empty() {
+        f64::NAN
+    } else {
+        v.iter().sum::<f64>() / v.len() as f64
+    }
+}

@@ -1,0 +1,74 @@
+//! Runs a plan of trials in parallel. Each trial is a pure function of its spec (its seed is
+//! in the spec), and results are kept in plan order, so the output does not depend on the
+//! number of jobs.
+
+use crate::trial::{self, Models, TrialOutcome, TrialSpec};
+use indicatif::{ProgressBar, ProgressStyle};
+use rayon::prelude::*;
+
+/// A trial that failed, with what identifies it.
+#[derive(Debug, Clone)]
+pub struct TrialFailure {
+    pub spec: TrialSpec,
+    pub error: String,
+}
+
+impl std::fmt::Display for TrialFailure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "trial failed: condition {}, subject {}, trial {}, seed {}: {}",
+            self.spec.condition.name(),
+            self.spec.subject,
+            self.spec.trial,
+            self.spec.seed,
+            self.error
+        )
+    }
+}
+
+/// Runs every trial of `plan` on `jobs` threads (0: all cores), with a progress bar when
+/// `progress` is true. Returns one result per trial, in plan order.
+pub fn run_plan(
+    plan: &[TrialSpec],
+    models: &Models,
+    jobs: usize,
+    progress: bool,
+) -> Result<Vec<Result<TrialOutcome, TrialFailure>>, String> {
+    let path = trial::planned_path()?;
+    let bar = if progress {
+        let bar = ProgressBar::new(plan.len() as u64);
+        bar.set_style(
+            ProgressStyle::with_template(
+                "{spinner} [{elapsed_precise}] {bar:40} {pos}/{len} trials, {eta} left {msg}",
+            )
+            .map_err(|e| e.to_string())?,
+        );
+        bar
+    } else {
+        ProgressBar::hidden()
+    };
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs)
+        .build()
+        .map_err(|e| format!("cannot start {jobs} worker threads: {e}"))?;
+    let results = pool.install(|| {
+        plan.par_iter()
+            .map_init(
+                || trial::loader(models),
+                |loader, spec| {
+                    let r = trial::run_trial(spec, models, loader, &path).map_err(|error| {
+                        TrialFailure {
+                            spec: spec.clone(),
+                            error,
+                        }
+                    });
+                    bar.inc(1);
+                    r
+                },
+            )
+            .collect::<Vec<_>>()
+    });
+    bar.finish_and_clear();
+    Ok(results)
+}

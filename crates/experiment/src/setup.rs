@@ -1,0 +1,150 @@
+//! The paper's experimental setup in the shared table frame (origin at robot axis A, x to the
+//! subject's right, y away from the subject; SI units).
+//!
+//! The paper gives only the ellipse's eccentricity (0.94). The rest is ours:
+//! - placement: axis A 0.35 m to the right of the right shoulder and 0.05 m behind it, so
+//!   the shoulder is at (-0.35, 0.05) m and the ellipse centre 0.40 m in front of it, at
+//!   (-0.35, 0.45) m. There the robot's |AB| stays within 0.48-0.66 m and its link angle
+//!   within 92-127 deg for both geometries (well away from the folding singularity), and the
+//!   arm's elbow stays inside its range.
+//! - size and speed: semi-major axis 0.11 m along y (the inward/outward direction), so the
+//!   semi-minor axis is 0.11 sqrt(1 - 0.94^2) = 37.5 mm; period 5 s (about 0.1 m/s, a slow
+//!   tracking speed as in the feasibility study).
+//! - two revolutions per trial (10 s): the first lap shows the start, the second steady
+//!   tracking; both count in the metrics.
+
+/// Shoulder position of the virtual subject (m, table frame).
+pub const SHOULDER: [f64; 2] = [-0.35, 0.05];
+/// Centre of the paper's ellipse (m, table frame).
+pub const ELLIPSE_CENTRE: [f64; 2] = [-0.35, 0.45];
+/// Semi-major axis (m), along y.
+pub const SEMI_MAJOR: f64 = 0.11;
+/// The paper's eccentricity.
+pub const ECCENTRICITY: f64 = 0.94;
+/// Orientation of the major axis from +x (rad): along y.
+pub const ORIENTATION: f64 = std::f64::consts::FRAC_PI_2;
+/// Time for one revolution (s).
+pub const PERIOD: f64 = 5.0;
+/// Revolutions per trial.
+pub const LAPS: f64 = 2.0;
+/// Communication step (s).
+pub const STEP: f64 = 1e-3;
+
+/// The seven virtual subjects, in the order used in tables and figures.
+pub const SUBJECTS: [&str; 7] = [
+    "unimpaired",
+    "weakness-mild",
+    "weakness-moderate",
+    "weakness-severe",
+    "spasticity",
+    "flexion-synergy",
+    "extension-synergy",
+];
+
+/// The path of the paper's ellipse as the trajectory crate builds it (for path metrics).
+pub fn ellipse_spec() -> pulsr_trajectory::EllipseSpec {
+    pulsr_trajectory::EllipseSpec {
+        centre: ELLIPSE_CENTRE,
+        semi_major: SEMI_MAJOR,
+        eccentricity: ECCENTRICITY,
+        orientation: ORIENTATION,
+        period: PERIOD,
+        ..pulsr_trajectory::EllipseSpec::default()
+    }
+}
+
+/// A robot condition of the paper's experiment.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Condition {
+    /// Free-moving load: 1.5 kg in a 30 N s/m viscous medium.
+    Fml,
+    /// Tracking control (impedance with K_K > 0).
+    Tc,
+    /// Tracking control with links 1-3 of 0.4 m (link 4 stays 0.6 m).
+    TcLongLinks,
+}
+
+impl Condition {
+    /// All conditions in report order.
+    pub const ALL: [Condition; 3] = [Condition::Fml, Condition::Tc, Condition::TcLongLinks];
+
+    /// The name used in files and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            Condition::Fml => "fml",
+            Condition::Tc => "tc",
+            Condition::TcLongLinks => "tc-long-links",
+        }
+    }
+
+    /// Parses a condition name.
+    pub fn parse(name: &str) -> Result<Self, String> {
+        Self::ALL
+            .into_iter()
+            .find(|c| c.name() == name)
+            .ok_or_else(|| {
+                format!(
+                    "unknown condition '{name}': expected one of {}",
+                    Self::ALL.map(|c| c.name()).join(", ")
+                )
+            })
+    }
+
+    /// Link lengths 1-4 (m).
+    pub fn links(self) -> [f64; 4] {
+        match self {
+            Condition::TcLongLinks => [0.4, 0.4, 0.4, 0.6],
+            _ => [0.3, 0.3, 0.3, 0.6],
+        }
+    }
+
+    /// The pulsr FMU's controller mode.
+    pub fn controller_mode(self) -> &'static str {
+        match self {
+            Condition::Fml => "fml",
+            Condition::Tc | Condition::TcLongLinks => "tc",
+        }
+    }
+}
+
+/// Seed of one trial, derived from the master seed, the subject and the trial number only:
+/// the same trial of a subject sees the same random draws in every condition (common random
+/// numbers make the condition comparison paired and less noisy).
+pub fn trial_seed(master: u64, subject: &str, trial: u32) -> u64 {
+    let mut h = master ^ 0x9E37_79B9_7F4A_7C15;
+    for b in subject.bytes() {
+        h = splitmix64(h ^ u64::from(b));
+    }
+    // Keep the seed within 0..2^31 so that it fits an FMI Integer parameter.
+    splitmix64(h ^ u64::from(trial)) & 0x7FFF_FFFF
+}
+
+fn splitmix64(mut z: u64) -> u64 {
+    z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn seeds_differ_between_trials_and_subjects_and_repeat() {
+        let a = trial_seed(1, "unimpaired", 0);
+        assert_eq!(a, trial_seed(1, "unimpaired", 0));
+        assert_ne!(a, trial_seed(1, "unimpaired", 1));
+        assert_ne!(a, trial_seed(1, "spasticity", 0));
+        assert_ne!(a, trial_seed(2, "unimpaired", 0));
+        assert!(a < (1 << 31));
+    }
+
+    #[test]
+    fn condition_names_round_trip() {
+        for c in Condition::ALL {
+            assert_eq!(Condition::parse(c.name()), Ok(c));
+        }
+        assert!(Condition::parse("tcc").unwrap_err().contains("tc-long-links"));
+    }
+}

@@ -1,0 +1,559 @@
+//! Writing an experiment's results: trials.csv, signatures.csv, traces/, anova.json,
+//! figures/ and report.md.
+
+use crate::paper::{mean_signature, PaperOptions};
+use crate::runner::TrialFailure;
+use crate::setup::{self, Condition};
+use crate::trial::{Models, TrialOutcome};
+use pulsr_analysis::plots::{
+    save_svg_and_png, ConditionSeries, GroupedBarFigure, SpreadFigure, SpreadGroup,
+    TrajectoryFigure, TrajectoryPanel,
+};
+use pulsr_analysis::report::{fmt_fixed, fmt_mean_sd, write_trials_csv, MarkdownTable, TrialRecord};
+use pulsr_analysis::stats::{anova_one_way, Anova, Summary};
+use std::fmt::Write as _;
+use std::path::Path;
+
+/// Traces are written at 100 Hz (every 10th 1 kHz sample): enough to redraw every figure,
+/// a tenth of the size.
+const TRACE_EVERY: usize = 10;
+
+/// The paper's reported figures, for the report's comparison.
+const PAPER_MEAN_RMSE_MM: [(&str, f64); 3] = [("fml", 3.98), ("tc", 2.88), ("tc-long-links", 2.91)];
+
+/// Inputs of [`write_outputs`].
+pub struct Outputs<'a> {
+    pub opts: &'a PaperOptions,
+    pub outcomes: &'a [TrialOutcome],
+    pub failures: &'a [TrialFailure],
+    pub wall_time_s: f64,
+}
+
+fn io(path: &Path) -> impl Fn(std::io::Error) -> String + '_ {
+    move |e| format!("cannot write {}: {e}", path.display())
+}
+
+/// Writes every output file into `opts.out`.
+pub fn write_outputs(o: &Outputs<'_>) -> Result<(), String> {
+    let out = &o.opts.out;
+    let records: Vec<TrialRecord> = o.outcomes.iter().map(|t| t.record.clone()).collect();
+    write_trials_csv(&out.join("trials.csv"), &records).map_err(|e| e.to_string())?;
+    write_signatures(&out.join("signatures.csv"), o.outcomes)?;
+    write_traces(&out.join("traces"), o.outcomes)?;
+    let anova = anova_json(o.outcomes, &o.opts.subjects)?;
+    let anova_path = out.join("anova.json");
+    std::fs::write(
+        &anova_path,
+        serde_json::to_string_pretty(&anova).map_err(|e| e.to_string())?,
+    )
+    .map_err(io(&anova_path))?;
+    let figures = write_figures(&out.join("figures"), o)?;
+    let report = report_md(o, &anova, &figures);
+    let report_path = out.join("report.md");
+    std::fs::write(&report_path, report).map_err(io(&report_path))?;
+    Ok(())
+}
+
+fn write_signatures(path: &Path, outcomes: &[TrialOutcome]) -> Result<(), String> {
+    let mut s = String::from(
+        "condition,subject,trial,seed,inward_width_ratio,outward_width_ratio,jerk_extension_rms,jerk_flexion_rms\n",
+    );
+    for t in outcomes {
+        let (r, g) = (&t.record, &t.signature);
+        let _ = writeln!(
+            s,
+            "{},{},{},{},{},{},{},{}",
+            r.condition,
+            r.subject,
+            r.trial,
+            r.seed,
+            g.inward_width_ratio,
+            g.outward_width_ratio,
+            g.jerk_extension_rms,
+            g.jerk_flexion_rms
+        );
+    }
+    std::fs::write(path, s).map_err(io(path))
+}
+
+/// File name of a trial's trace.
+pub fn trace_name(r: &TrialRecord) -> String {
+    format!("{}_{}_{:02}.csv", r.condition, r.subject, r.trial)
+}
+
+fn write_traces(dir: &Path, outcomes: &[TrialOutcome]) -> Result<(), String> {
+    std::fs::create_dir_all(dir).map_err(io(dir))?;
+    for t in outcomes {
+        let path = dir.join(trace_name(&t.record));
+        let tr = &t.trace;
+        let mut s = String::with_capacity(tr.len() / TRACE_EVERY * 200);
+        s.push_str("time");
+        for n in tr.names() {
+            s.push(',');
+            s.push_str(n);
+        }
+        s.push('\n');
+        let times: Vec<f64> = tr.times().collect();
+        for i in (0..tr.len()).step_by(TRACE_EVERY) {
+            let _ = write!(s, "{:.3}", times[i]);
+            for v in tr.row(i) {
+                let _ = write!(s, ",{v:.7e}");
+            }
+            s.push('\n');
+        }
+        std::fs::write(&path, s).map_err(io(&path))?;
+    }
+    Ok(())
+}
+
+fn rmse_of<'a>(
+    outcomes: &'a [TrialOutcome],
+    condition: &'a str,
+    subject: &'a str,
+) -> impl Iterator<Item = &'a TrialRecord> + 'a {
+    outcomes
+        .iter()
+        .map(|o| &o.record)
+        .filter(move |r| r.condition == condition && r.subject == subject)
+}
+
+fn subject_means(outcomes: &[TrialOutcome], condition: &str, subjects: &[String]) -> Vec<f64> {
+    subjects
+        .iter()
+        .filter_map(|s| {
+            let v: Vec<f64> = rmse_of(outcomes, condition, s).map(|r| r.rmse_mm).collect();
+            (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
+        })
+        .collect()
+}
+
+fn anova_entry(a: &Anova) -> serde_json::Value {
+    serde_json::json!({
+        "f": a.f,
+        "p": a.p,
+        "f_crit": a.f_crit,
+        "df_between": a.df_between,
+        "df_within": a.df_within,
+    })
+}
+
+/// Single-factor ANOVA of the subject mean RMSEs between two conditions (df 1 and 2n-2, as
+/// the paper did with its seven subjects).
+fn anova_json(outcomes: &[TrialOutcome], subjects: &[String]) -> Result<serde_json::Value, String> {
+    let mut obj = serde_json::Map::new();
+    for (key, a, b) in [
+        ("tc_vs_tc_long_links", "tc", "tc-long-links"),
+        ("fml_vs_tc", "fml", "tc"),
+    ] {
+        let (ga, gb) = (
+            subject_means(outcomes, a, subjects),
+            subject_means(outcomes, b, subjects),
+        );
+        let v = if ga.len() >= 2 && gb.len() >= 2 {
+            match anova_one_way(&[&ga, &gb]) {
+                Ok(r) => anova_entry(&r),
+                Err(e) => serde_json::json!({ "error": e.to_string() }),
+            }
+        } else {
+            serde_json::json!({ "error": format!("needs at least two subjects in both '{a}' and '{b}'") })
+        };
+        obj.insert(key.to_string(), v);
+    }
+    Ok(serde_json::Value::Object(obj))
+}
+
+fn planned_polyline() -> Result<Vec<[f64; 2]>, String> {
+    let path = pulsr_trajectory::PathSpec::Ellipse(setup::ellipse_spec())
+        .build()
+        .map_err(|e| e.to_string())?;
+    let n = 400;
+    Ok((0..=n)
+        .map(|i| path.sample(path.period() * i as f64 / n as f64).pos)
+        .collect())
+}
+
+fn hand_path(t: &TrialOutcome) -> Vec<[f64; 2]> {
+    let (x, y) = (
+        t.trace.column("arm.hand_x").unwrap_or_default(),
+        t.trace.column("arm.hand_y").unwrap_or_default(),
+    );
+    x.iter()
+        .zip(&y)
+        .step_by(TRACE_EVERY)
+        .map(|(&a, &b)| [a, b])
+        .collect()
+}
+
+/// Figure files written, as (caption, stem relative to the output dir).
+type FigureList = Vec<(String, String)>;
+
+fn conditions_run(o: &Outputs<'_>) -> Vec<Condition> {
+    o.opts.conditions.clone()
+}
+
+fn write_figures(dir: &Path, o: &Outputs<'_>) -> Result<FigureList, String> {
+    std::fs::create_dir_all(dir).map_err(io(dir))?;
+    let reference = planned_polyline()?;
+    let mut list = Vec::new();
+    let e = |x: pulsr_analysis::AnalysisError| x.to_string();
+    for c in conditions_run(o) {
+        let panels = o
+            .opts
+            .subjects
+            .iter()
+            .map(|s| TrajectoryPanel {
+                title: s.clone(),
+                reference: reference.clone(),
+                traces: o
+                    .outcomes
+                    .iter()
+                    .filter(|t| t.record.condition == c.name() && &t.record.subject == s)
+                    .map(hand_path)
+                    .collect(),
+            })
+            .collect();
+        let fig = TrajectoryFigure {
+            title: format!("Traced hand paths over the planned ellipse, {}", c.name()),
+            panels,
+            columns: 4,
+            panel_size: (360, 420),
+        };
+        let stem = format!("trajectories-{}", c.name());
+        save_svg_and_png(&fig, &dir.join(&stem)).map_err(e)?;
+        list.push((
+            format!("Traced hand paths, condition {} (cf. the paper's Fig. 6 and 7)", c.name()),
+            format!("figures/{stem}"),
+        ));
+
+        let groups = o
+            .opts
+            .subjects
+            .iter()
+            .map(|s| SpreadGroup {
+                label: s.clone(),
+                values: rmse_of(o.outcomes, c.name(), s).map(|r| r.rmse_mm).collect(),
+            })
+            .collect();
+        let fig = SpreadFigure {
+            title: format!("RMSE per subject, {}", c.name()),
+            y_label: "RMSE (mm)".into(),
+            groups,
+            size: (900, 520),
+        };
+        let stem = format!("rmse-{}", c.name());
+        save_svg_and_png(&fig, &dir.join(&stem)).map_err(e)?;
+        list.push((
+            format!("RMSE per subject, condition {} (cf. the paper's Fig. 8-10)", c.name()),
+            format!("figures/{stem}"),
+        ));
+    }
+    let series = conditions_run(o)
+        .iter()
+        .map(|c| ConditionSeries {
+            name: c.name().to_string(),
+            values: o
+                .opts
+                .subjects
+                .iter()
+                .map(|s| rmse_of(o.outcomes, c.name(), s).map(|r| r.rmse_mm).collect())
+                .collect(),
+        })
+        .collect();
+    let fig = GroupedBarFigure {
+        title: "RMSE per subject, conditions side by side".into(),
+        y_label: "RMSE (mm)".into(),
+        categories: o.opts.subjects.clone(),
+        series,
+        size: (1000, 540),
+    };
+    save_svg_and_png(&fig, &dir.join("conditions")).map_err(e)?;
+    list.push((
+        "RMSE per subject, the three conditions side by side".into(),
+        "figures/conditions".into(),
+    ));
+    Ok(list)
+}
+
+fn summary(values: &[f64]) -> Option<Summary> {
+    Summary::of(values).ok()
+}
+
+fn mean_sd(values: &[f64], decimals: usize) -> String {
+    match summary(values) {
+        Some(s) if values.len() > 1 => fmt_mean_sd(s.mean, s.sd, decimals),
+        Some(s) => fmt_fixed(s.mean, decimals),
+        None => "-".into(),
+    }
+}
+
+fn report_md(o: &Outputs<'_>, anova: &serde_json::Value, figures: &FigureList) -> String {
+    let opts = o.opts;
+    let mut r = String::new();
+    let _ = writeln!(r, "# The paper's experiment, rerun\n");
+    let _ = writeln!(
+        r,
+        "pulsr-sim {} · {} trials ({} failed) · master seed {} · jobs {} · wall time {:.1} s · models: {}\n",
+        env!("CARGO_PKG_VERSION"),
+        o.outcomes.len() + o.failures.len(),
+        o.failures.len(),
+        opts.seed,
+        if opts.jobs == 0 { "all cores".to_string() } else { opts.jobs.to_string() },
+        o.wall_time_s,
+        match &opts.models {
+            Models::Fmus(d) => format!("FMUs from {} through FMI 2.0 (Rust master)", d.display()),
+            Models::InProcess => "in-process (no FMI)".into(),
+        }
+    );
+    let _ = writeln!(r, "## What was run\n");
+    let _ = writeln!(
+        r,
+        "- Task: the paper's ellipse (eccentricity {}), centre ({:.2}, {:.2}) m in the table frame (origin at robot axis A, x to the subject's right, y away from the subject), 0.40 m in front of the shoulder at ({:.2}, {:.2}) m; semi-major axis {:.0} mm along y (the inward/outward direction), semi-minor {:.1} mm; period {} s at constant speed along the arc; {} revolution(s) per trial ({} s).",
+        setup::ECCENTRICITY,
+        setup::ELLIPSE_CENTRE[0],
+        setup::ELLIPSE_CENTRE[1],
+        setup::SHOULDER[0],
+        setup::SHOULDER[1],
+        setup::SEMI_MAJOR * 1e3,
+        setup::SEMI_MAJOR * (1.0 - setup::ECCENTRICITY.powi(2)).sqrt() * 1e3,
+        setup::PERIOD,
+        opts.laps,
+        opts.laps * setup::PERIOD
+    );
+    let _ = writeln!(
+        r,
+        "- Co-simulation: trajectory.fmu, arm.fmu, pulsr.fmu, Gauss-Seidel in the order trajectory, arm, pulsr (the paper's predictor-corrector: the virtual human steps first with the force it was given, the robot corrects), communication step {} ms.",
+        setup::STEP * 1e3
+    );
+    let _ = writeln!(
+        r,
+        "- Conditions: {}. fml: impedance control rendering a 1.5 kg point mass in a 30 N s/m viscous medium; tc: tracking control (impedance with stiffness toward the reference, the pulsr FMU's default gains); tc-long-links: tc with links 1-3 of 0.4 m, link 4 of 0.6 m.",
+        opts.conditions.iter().map(|c| c.name()).collect::<Vec<_>>().join(", ")
+    );
+    let _ = writeln!(
+        r,
+        "- Subjects: {}; {} trials each. A trial's seed derives from the master seed, the subject and the trial number (not the condition), so each condition sees the same noise draws.\n",
+        opts.subjects.join(", "),
+        opts.trials
+    );
+
+    let _ = writeln!(r, "## Tracking error (time-aligned RMSE, mm, mean ± SD over trials)\n");
+    let mut headers = vec!["subject".to_string()];
+    headers.extend(opts.conditions.iter().map(|c| c.name().to_string()));
+    let mut table = MarkdownTable::new(&headers);
+    for s in &opts.subjects {
+        let mut row = vec![s.clone()];
+        for c in &opts.conditions {
+            let v: Vec<f64> = rmse_of(o.outcomes, c.name(), s).map(|r| r.rmse_mm).collect();
+            row.push(mean_sd(&v, 2));
+        }
+        let _ = table.push_row(row);
+    }
+    let mut row = vec!["**mean of subjects**".to_string()];
+    for c in &opts.conditions {
+        let m = subject_means(o.outcomes, c.name(), &opts.subjects);
+        row.push(mean_sd(&m, 2));
+    }
+    let _ = table.push_row(row);
+    let mut row = vec!["paper (mean)".to_string()];
+    for c in &opts.conditions {
+        let p = PAPER_MEAN_RMSE_MM
+            .iter()
+            .find(|(n, _)| *n == c.name())
+            .map(|(_, v)| fmt_fixed(*v, 2))
+            .unwrap_or_else(|| "-".into());
+        row.push(p);
+    }
+    let _ = table.push_row(row);
+    let _ = writeln!(r, "{}", table.to_markdown());
+
+    let _ = writeln!(r, "## Other measures (mean over trials)\n");
+    let mut table = MarkdownTable::new(&[
+        "condition",
+        "subject",
+        "path RMSE (mm)",
+        "max dev (mm)",
+        "SPARC",
+        "LDLJ",
+        "F rms (N)",
+        "F peak (N)",
+        "W assist (J)",
+        "W resist (J)",
+        "peak tau (N m)",
+    ]);
+    for c in &opts.conditions {
+        for s in &opts.subjects {
+            let rs: Vec<&TrialRecord> = rmse_of(o.outcomes, c.name(), s).collect();
+            if rs.is_empty() {
+                continue;
+            }
+            let m = |f: fn(&TrialRecord) -> f64| rs.iter().map(|r| f(r)).sum::<f64>() / rs.len() as f64;
+            let _ = table.push_row(vec![
+                c.name().to_string(),
+                s.clone(),
+                fmt_fixed(m(|r| r.path_rmse_mm), 2),
+                fmt_fixed(m(|r| r.max_deviation_mm), 2),
+                fmt_fixed(m(|r| r.sparc), 3),
+                fmt_fixed(m(|r| r.ldlj), 2),
+                fmt_fixed(m(|r| r.interaction_force_rms_n), 2),
+                fmt_fixed(m(|r| r.interaction_force_peak_n), 2),
+                fmt_fixed(m(|r| r.robot_work_assist_j), 3),
+                fmt_fixed(m(|r| r.robot_work_resist_j), 3),
+                fmt_fixed(m(|r| r.peak_motor_torque_nm), 2),
+            ]);
+        }
+    }
+    let _ = writeln!(r, "{}", table.to_markdown());
+
+    let _ = writeln!(r, "## ANOVA of the subject mean RMSEs\n");
+    let mut table = MarkdownTable::new(&["comparison", "F", "p", "F-crit (0.05)", "df", "paper"]);
+    for (key, label, paper) in [
+        ("tc_vs_tc_long_links", "tc vs tc-long-links", "F = 0.533, p = 0.479, F-crit = 4.74"),
+        ("fml_vs_tc", "fml vs tc", "-"),
+    ] {
+        let a = &anova[key];
+        let num = |k: &str| a[k].as_f64().map(|v| fmt_fixed(v, 3)).unwrap_or_else(|| "-".into());
+        let df = format!(
+            "{}, {}",
+            a["df_between"].as_u64().map(|v| v.to_string()).unwrap_or("-".into()),
+            a["df_within"].as_u64().map(|v| v.to_string()).unwrap_or("-".into())
+        );
+        let _ = table.push_row(vec![
+            label.to_string(),
+            num("f"),
+            num("p"),
+            num("f_crit"),
+            df,
+            paper.to_string(),
+        ]);
+    }
+    let _ = writeln!(r, "{}", table.to_markdown());
+
+    let _ = writeln!(r, "## The paper's qualitative findings\n");
+    for line in findings(o) {
+        let _ = writeln!(r, "- {line}");
+    }
+    let _ = writeln!(r);
+
+    if !o.failures.is_empty() {
+        let _ = writeln!(r, "## Failed trials\n");
+        for f in o.failures {
+            let _ = writeln!(r, "- {f}");
+        }
+        let _ = writeln!(r);
+    }
+
+    let _ = writeln!(r, "## Figures\n");
+    for (caption, stem) in figures {
+        let _ = writeln!(r, "### {caption}\n\n![{caption}]({stem}.png)\n\n([SVG]({stem}.svg))\n");
+    }
+    let _ = writeln!(
+        r,
+        "## Files\n\n- `trials.csv`: one row per trial (metrics).\n- `signatures.csv`: per trial, the measures behind the qualitative findings.\n- `traces/CONDITION_SUBJECT_NN.csv`: each trial's time series at 100 Hz (the metrics use the full 1 kHz trace).\n- `anova.json`: the ANOVA results.\n"
+    );
+    r
+}
+
+fn cond_mean(o: &Outputs<'_>, c: &str, s: &str) -> f64 {
+    let v: Vec<f64> = rmse_of(o.outcomes, c, s).map(|r| r.rmse_mm).collect();
+    if v.is_empty() {
+        f64::NAN
+    } else {
+        v.iter().sum::<f64>() / v.len() as f64
+    }
+}
+
+fn has(o: &Outputs<'_>, c: &str, s: &str) -> bool {
+    rmse_of(o.outcomes, c, s).next().is_some()
+}
+
+/// One sentence per qualitative finding of the paper, saying whether this run shows it.
+fn findings(o: &Outputs<'_>) -> Vec<String> {
+    let subjects = &o.opts.subjects;
+    let mut out = Vec::new();
+    // 1. TC lowers every subject's error.
+    let pairs: Vec<(String, f64, f64)> = subjects
+        .iter()
+        .filter(|s| has(o, "fml", s) && has(o, "tc", s))
+        .map(|s| (s.clone(), cond_mean(o, "fml", s), cond_mean(o, "tc", s)))
+        .collect();
+    if pairs.is_empty() {
+        out.push("TC lowers every subject's error: not tested (fml and tc were not both run).".into());
+    } else {
+        let worse: Vec<&str> = pairs.iter().filter(|p| p.2 >= p.1).map(|p| p.0.as_str()).collect();
+        let detail = pairs
+            .iter()
+            .map(|(s, a, b)| format!("{s} {a:.2} → {b:.2}"))
+            .collect::<Vec<_>>()
+            .join(", ");
+        if worse.is_empty() {
+            out.push(format!("**Shown.** TC lowers every subject's error (mean RMSE fml → tc, mm: {detail})."));
+        } else {
+            out.push(format!(
+                "**Not shown for {}.** TC does not lower the error of every subject (mean RMSE fml → tc, mm: {detail}).",
+                worse.join(", ")
+            ));
+        }
+    }
+    // 2. Synergies flatten the ellipse on the inward (flexion) or outward (extension) stroke.
+    let cond = if o.opts.conditions.contains(&Condition::Fml) { "fml" } else { o.opts.conditions[0].name() };
+    let ratio = |s: &str, inward: bool| {
+        mean_signature(o.outcomes, cond, s, |g| if inward { g.inward_width_ratio } else { g.outward_width_ratio })
+    };
+    for (s, inward, stroke) in [("flexion-synergy", true, "inward"), ("extension-synergy", false, "outward")] {
+        if !(has(o, cond, s) && has(o, cond, "unimpaired")) {
+            out.push(format!("{s} flattens the {stroke} stroke: not tested ({s} and unimpaired were not both run)."));
+            continue;
+        }
+        let (own, other) = (ratio(s, inward), ratio(s, !inward));
+        let (base_own, base_other) = (ratio("unimpaired", inward), ratio("unimpaired", !inward));
+        // Flattened on this stroke: narrower than the unimpaired subject on it, and narrower
+        // on this stroke than on the other one relative to the unimpaired subject.
+        let shown = own < base_own && own - base_own < other - base_other;
+        out.push(format!(
+            "{} {s} flattens the ellipse on the {stroke} stroke ({cond}): lateral width ratio hand/target on the {stroke} stroke {own:.3} vs unimpaired {base_own:.3}; on the other stroke {other:.3} vs {base_other:.3}.",
+            if shown { "**Shown.**" } else { "**Not shown.**" }
+        ));
+    }
+    // 3. Spasticity jerks during elbow extension.
+    if has(o, cond, "spasticity") && has(o, cond, "unimpaired") {
+        let je = |s: &str| mean_signature(o.outcomes, cond, s, |g| g.jerk_extension_rms);
+        let jf = |s: &str| mean_signature(o.outcomes, cond, s, |g| g.jerk_flexion_rms);
+        let (se, sf, ue, uf) = (je("spasticity"), jf("spasticity"), je("unimpaired"), jf("unimpaired"));
+        let shown = se > ue && se / sf > ue / uf;
+        out.push(format!(
+            "{} Spasticity jerks during elbow extension ({cond}): RMS hand jerk in extension {se:.2} m/s³ vs {sf:.2} in flexion; unimpaired {ue:.2} vs {uf:.2}.",
+            if shown { "**Shown.**" } else { "**Not shown.**" }
+        ));
+    } else {
+        out.push("Spasticity jerks during elbow extension: not tested (spasticity and unimpaired were not both run).".into());
+    }
+    // 4. Weakness shows no systematic pattern.
+    let weak: Vec<&str> = ["weakness-mild", "weakness-moderate", "weakness-severe"]
+        .into_iter()
+        .filter(|s| has(o, cond, s))
+        .collect();
+    if weak.len() == 3 {
+        let groups: Vec<Vec<f64>> = weak
+            .iter()
+            .map(|s| rmse_of(o.outcomes, cond, s).map(|r| r.rmse_mm).collect())
+            .collect();
+        let refs: Vec<&[f64]> = groups.iter().map(|g| g.as_slice()).collect();
+        let means: Vec<f64> = weak.iter().map(|s| cond_mean(o, cond, s)).collect();
+        match anova_one_way(&refs) {
+            Ok(a) => {
+                let monotonic = means[0] < means[1] && means[1] < means[2];
+                let shown = a.p > 0.05 || !monotonic;
+                out.push(format!(
+                    "{} Weakness shows no systematic pattern ({cond}): mean RMSE mild/moderate/severe {:.2}/{:.2}/{:.2} mm, one-way ANOVA across the three levels F = {:.2}, p = {:.3}{}.",
+                    if shown { "**Shown.**" } else { "**Not shown.**" },
+                    means[0], means[1], means[2], a.f, a.p,
+                    if monotonic { " (the error grows with severity)" } else { "" }
+                ));
+            }
+            Err(e) => out.push(format!("Weakness shows no systematic pattern: not tested ({e}).")),
+        }
+    } else {
+        out.push("Weakness shows no systematic pattern: not tested (the three weakness levels were not all run).".into());
+    }
+    out
+}
