@@ -1,9 +1,15 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="pulsr" guid="{507f4c5e-4e68-8ef6-b2e5-b212296315bc}" description="PULSR parallelogram rehabilitation robot with its impedance controller (FML, TC, AT) or external torque inputs, drives, encoders, force sensor and the strap to the hand" generationTool="pulsr fmi-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="pulsr" guid="{1de0e69b-905c-882d-ab4f-48c4564e97a5}" description="PULSR parallelogram rehabilitation robot with its built-in controller (impedance FML/TC/AT, admittance, assist-as-needed, path, PD) or external torque inputs, drives, encoders, force sensor and the strap to the hand" generationTool="pulsr fmi-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="pulsr" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1/m">
       <BaseUnit m="-1"/>
+    </Unit>
+    <Unit name="1/s">
+      <BaseUnit s="-1"/>
+    </Unit>
+    <Unit name="1/s2">
+      <BaseUnit s="-2"/>
     </Unit>
     <Unit name="N">
       <BaseUnit kg="1" m="1" s="-2"/>
@@ -19,6 +25,9 @@
     </Unit>
     <Unit name="N/m">
       <BaseUnit kg="1" s="-2"/>
+    </Unit>
+    <Unit name="N/m2">
+      <BaseUnit kg="1" m="-1" s="-2"/>
     </Unit>
     <Unit name="kg">
       <BaseUnit kg="1"/>
@@ -55,6 +64,10 @@
         <Item name="tc" value="2"/>
         <Item name="at" value="3"/>
         <Item name="external" value="4"/>
+        <Item name="admittance" value="5"/>
+        <Item name="aan" value="6"/>
+        <Item name="path" value="7"/>
+        <Item name="pd" value="8"/>
       </Enumeration>
     </SimpleType>
   </TypeDefinitions>
@@ -218,11 +231,86 @@
     <ScalarVariable name="controller_inertia_scale" valueReference="50" description="Scale of the inertias in the controller&apos;s robot model (1: exact)" causality="parameter" variability="fixed">
       <Real start="1.0"/>
     </ScalarVariable>
+    <ScalarVariable name="admittance_mass" valueReference="51" description="Admittance: virtual mass M_v driven by the measured force" causality="parameter" variability="fixed">
+      <Real unit="kg" start="1.5"/>
+    </ScalarVariable>
+    <ScalarVariable name="admittance_damping" valueReference="52" description="Admittance: virtual viscous damping B_v" causality="parameter" variability="fixed">
+      <Real unit="N.s/m" start="30.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="admittance_kp" valueReference="53" description="Admittance: inner position loop gain K_p (acceleration per metre)" causality="parameter" variability="fixed">
+      <Real unit="1/s2" start="400.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="admittance_kd" valueReference="54" description="Admittance: inner velocity loop gain K_d" causality="parameter" variability="fixed">
+      <Real unit="1/s" start="40.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="admittance_force_ff" valueReference="55" description="Admittance: weight of the measured-force feed-forward (0..1; 0 = classical)" causality="parameter" variability="fixed">
+      <Real start="1.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="aan_mass" valueReference="56" description="Assist-as-needed: rendered mass M_d" causality="parameter" variability="fixed">
+      <Real unit="kg" start="1.5"/>
+    </ScalarVariable>
+    <ScalarVariable name="aan_damping" valueReference="57" description="Assist-as-needed: rendered viscous damping B_d" causality="parameter" variability="fixed">
+      <Real unit="N.s/m" start="30.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="aan_forgetting" valueReference="58" description="Assist-as-needed: forgetting factor f per lap (Emken et al. 2007)" causality="parameter" variability="fixed">
+      <Real start="0.9"/>
+    </ScalarVariable>
+    <ScalarVariable name="aan_learning_rate" valueReference="59" description="Assist-as-needed: learning gain g, stiffness per metre of mean error" causality="parameter" variability="fixed">
+      <Real unit="N/m2" start="3000.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="aan_max_stiffness" valueReference="60" description="Assist-as-needed: largest assistance stiffness" causality="parameter" variability="fixed">
+      <Real unit="N/m" start="1000.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="aan_initial_stiffness" valueReference="61" description="Assist-as-needed: assistance stiffness of every phase bin at the start" causality="parameter" variability="fixed">
+      <Real unit="N/m" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="path_centre_x" valueReference="62" description="Path the aan bins and the tunnel follow: ellipse centre x (set as the trajectory&apos;s)" causality="parameter" variability="fixed">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="path_centre_y" valueReference="63" description="Path ellipse centre y" causality="parameter" variability="fixed">
+      <Real unit="m" start="0.45"/>
+    </ScalarVariable>
+    <ScalarVariable name="path_semi_major" valueReference="64" description="Path ellipse semi-major axis" causality="parameter" variability="fixed">
+      <Real unit="m" start="0.11"/>
+    </ScalarVariable>
+    <ScalarVariable name="path_eccentricity" valueReference="65" description="Path ellipse eccentricity (0..0.999)" causality="parameter" variability="fixed">
+      <Real start="0.94"/>
+    </ScalarVariable>
+    <ScalarVariable name="path_orientation" valueReference="66" description="Path ellipse: angle of the major axis from the table x axis" causality="parameter" variability="fixed">
+      <Real unit="rad" start="1.5707963267948966"/>
+    </ScalarVariable>
+    <ScalarVariable name="tunnel_half_width" valueReference="67" description="Path control: half-width w of the force-free channel" causality="parameter" variability="fixed">
+      <Real unit="m" start="0.01"/>
+    </ScalarVariable>
+    <ScalarVariable name="tunnel_stiffness" valueReference="68" description="Path control: wall stiffness outside the channel" causality="parameter" variability="fixed">
+      <Real unit="N/m" start="1000.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="tunnel_damping" valueReference="69" description="Path control: wall damping on the outward velocity" causality="parameter" variability="fixed">
+      <Real unit="N.s/m" start="20.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="path_mass" valueReference="70" description="Path control: rendered mass of the free load" causality="parameter" variability="fixed">
+      <Real unit="kg" start="1.5"/>
+    </ScalarVariable>
+    <ScalarVariable name="path_damping" valueReference="71" description="Path control: rendered viscous damping of the free load" causality="parameter" variability="fixed">
+      <Real unit="N.s/m" start="5.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="pd_stiffness" valueReference="72" description="PD: task-space stiffness toward the reference" causality="parameter" variability="fixed">
+      <Real unit="N/m" start="3000.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="pd_damping" valueReference="73" description="PD: task-space damping toward the reference velocity" causality="parameter" variability="fixed">
+      <Real unit="N.s/m" start="100.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="pd_feedforward" valueReference="74" description="PD: weight of the reference acceleration feed-forward (0..1)" causality="parameter" variability="fixed">
+      <Real start="1.0"/>
+    </ScalarVariable>
     <ScalarVariable name="force_noise_seed" valueReference="100" description="Seed of the force sensor noise" causality="parameter" variability="fixed">
       <Integer start="1"/>
     </ScalarVariable>
-    <ScalarVariable name="controller_mode" valueReference="101" description="Built-in impedance controller mode (fml, tc, at) or external torque inputs" causality="parameter" variability="fixed">
+    <ScalarVariable name="controller_mode" valueReference="101" description="Controller: impedance law in mode fml, tc or at; external (tau1_cmd, tau2_cmd, fes_cmd inputs from a controller FMU); or the built-in admittance, aan (assist-as-needed), path (tunnel) or pd law" causality="parameter" variability="fixed">
       <Enumeration declaredType="ControllerMode" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="aan_bins" valueReference="102" description="Assist-as-needed: number of phase bins of the path" causality="parameter" variability="fixed">
+      <Integer start="100"/>
     </ScalarVariable>
     <ScalarVariable name="strap_attached" valueReference="150" description="A hand is strapped to B (false: the robot runs free and starts on the target)" causality="parameter" variability="fixed">
       <Boolean start="true"/>
@@ -262,6 +350,9 @@
     </ScalarVariable>
     <ScalarVariable name="tau2_cmd" valueReference="211" description="Motor 2 torque command at the joint (external mode)" causality="input" variability="continuous">
       <Real unit="N.m" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="fes_cmd" valueReference="212" description="FES level command on the triceps, 0..1 (external mode; passed to the fes output)" causality="input" variability="continuous">
+      <Real start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="force_hand_x" valueReference="300" description="Strap force ON the hand, x: minus the mean force the robot felt over the last step" causality="output" variability="continuous">
       <Real unit="N"/>
@@ -359,70 +450,70 @@
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="67"/>
-      <Unknown index="68"/>
-      <Unknown index="69"/>
-      <Unknown index="70"/>
-      <Unknown index="71"/>
-      <Unknown index="72"/>
-      <Unknown index="73"/>
-      <Unknown index="74"/>
-      <Unknown index="75"/>
-      <Unknown index="76"/>
-      <Unknown index="77"/>
-      <Unknown index="78"/>
-      <Unknown index="79"/>
-      <Unknown index="80"/>
-      <Unknown index="81"/>
-      <Unknown index="82"/>
-      <Unknown index="83"/>
-      <Unknown index="84"/>
-      <Unknown index="85"/>
-      <Unknown index="86"/>
-      <Unknown index="87"/>
-      <Unknown index="88"/>
-      <Unknown index="89"/>
-      <Unknown index="90"/>
-      <Unknown index="91"/>
-      <Unknown index="92"/>
       <Unknown index="93"/>
       <Unknown index="94"/>
       <Unknown index="95"/>
       <Unknown index="96"/>
       <Unknown index="97"/>
+      <Unknown index="98"/>
+      <Unknown index="99"/>
+      <Unknown index="100"/>
+      <Unknown index="101"/>
+      <Unknown index="102"/>
+      <Unknown index="103"/>
+      <Unknown index="104"/>
+      <Unknown index="105"/>
+      <Unknown index="106"/>
+      <Unknown index="107"/>
+      <Unknown index="108"/>
+      <Unknown index="109"/>
+      <Unknown index="110"/>
+      <Unknown index="111"/>
+      <Unknown index="112"/>
+      <Unknown index="113"/>
+      <Unknown index="114"/>
+      <Unknown index="115"/>
+      <Unknown index="116"/>
+      <Unknown index="117"/>
+      <Unknown index="118"/>
+      <Unknown index="119"/>
+      <Unknown index="120"/>
+      <Unknown index="121"/>
+      <Unknown index="122"/>
+      <Unknown index="123"/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="67"/>
-      <Unknown index="68"/>
-      <Unknown index="69"/>
-      <Unknown index="70"/>
-      <Unknown index="71"/>
-      <Unknown index="72"/>
-      <Unknown index="73"/>
-      <Unknown index="74"/>
-      <Unknown index="75"/>
-      <Unknown index="76"/>
-      <Unknown index="77"/>
-      <Unknown index="78"/>
-      <Unknown index="79"/>
-      <Unknown index="80"/>
-      <Unknown index="81"/>
-      <Unknown index="82"/>
-      <Unknown index="83"/>
-      <Unknown index="84"/>
-      <Unknown index="85"/>
-      <Unknown index="86"/>
-      <Unknown index="87"/>
-      <Unknown index="88"/>
-      <Unknown index="89"/>
-      <Unknown index="90"/>
-      <Unknown index="91"/>
-      <Unknown index="92"/>
       <Unknown index="93"/>
       <Unknown index="94"/>
       <Unknown index="95"/>
       <Unknown index="96"/>
       <Unknown index="97"/>
+      <Unknown index="98"/>
+      <Unknown index="99"/>
+      <Unknown index="100"/>
+      <Unknown index="101"/>
+      <Unknown index="102"/>
+      <Unknown index="103"/>
+      <Unknown index="104"/>
+      <Unknown index="105"/>
+      <Unknown index="106"/>
+      <Unknown index="107"/>
+      <Unknown index="108"/>
+      <Unknown index="109"/>
+      <Unknown index="110"/>
+      <Unknown index="111"/>
+      <Unknown index="112"/>
+      <Unknown index="113"/>
+      <Unknown index="114"/>
+      <Unknown index="115"/>
+      <Unknown index="116"/>
+      <Unknown index="117"/>
+      <Unknown index="118"/>
+      <Unknown index="119"/>
+      <Unknown index="120"/>
+      <Unknown index="121"/>
+      <Unknown index="122"/>
+      <Unknown index="123"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

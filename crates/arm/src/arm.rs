@@ -28,7 +28,10 @@ impl Target {
                 self.pos[0] + dt * (self.vel[0] + 0.5 * dt * self.acc[0]),
                 self.pos[1] + dt * (self.vel[1] + 0.5 * dt * self.acc[1]),
             ],
-            vel: [self.vel[0] + dt * self.acc[0], self.vel[1] + dt * self.acc[1]],
+            vel: [
+                self.vel[0] + dt * self.acc[0],
+                self.vel[1] + dt * self.acc[1],
+            ],
             acc: self.acc,
         }
     }
@@ -124,19 +127,30 @@ fn check(v: f64, name: &str, lo: f64, hi: f64) -> Result<(), SettingsError> {
     if v.is_finite() && v >= lo && v <= hi {
         Ok(())
     } else {
-        Err(SettingsError(format!("{name} must be in [{lo}, {hi}], got {v}")))
+        Err(SettingsError(format!(
+            "{name} must be in [{lo}, {hi}], got {v}"
+        )))
     }
 }
 
 impl VirtualArm {
     /// Build a subject from a model (its skeleton's `shoulder` is the shoulder position in the
     /// table frame), the subject's parameters and a seed.
-    pub fn new(model: ArmModel, subject: SubjectParams, seed: u64) -> Result<VirtualArm, SettingsError> {
+    pub fn new(
+        model: ArmModel,
+        subject: SubjectParams,
+        seed: u64,
+    ) -> Result<VirtualArm, SettingsError> {
         let c = &subject.controller;
         check(c.control_interval, "control_interval (s)", 1e-4, 0.1)?;
         check(c.sensory_delay, "sensory_delay (s)", 0.0, 0.5)?;
         check(c.force_delay, "force_delay (s)", 0.0, 0.5)?;
-        check(c.feedback_frequency, "feedback_frequency (rad/s)", 0.0, 200.0)?;
+        check(
+            c.feedback_frequency,
+            "feedback_frequency (rad/s)",
+            0.0,
+            200.0,
+        )?;
         check(c.feedback_damping, "feedback_damping", 0.0, 10.0)?;
         check(c.activation_lead, "activation_lead (s)", 1e-4, 0.1)?;
         check(c.force_feedback_gain, "force_feedback_gain", 0.0, 1.0)?;
@@ -146,7 +160,12 @@ impl VirtualArm {
         check(c.limb_model_error, "limb_model_error", -0.99, 10.0)?;
         let e = &subject.error;
         check(e.noise_coefficient, "noise_coefficient", 0.0, 10.0)?;
-        check(e.noise_correlation_time, "noise_correlation_time (s)", 0.0, 10.0)?;
+        check(
+            e.noise_correlation_time,
+            "noise_correlation_time (s)",
+            0.0,
+            10.0,
+        )?;
         check(e.cocontraction, "cocontraction", 0.0, 1.0)?;
         let im = &subject.impairment;
         check(im.weakness_mu, "weakness_mu", 1e-4, 1.0)?;
@@ -156,10 +175,16 @@ impl VirtualArm {
         check(s.lambda_l, "spasticity_lambda_l", 1e-3, 10.0)?;
         check(s.lambda_v, "spasticity_lambda_v", 1e-4, 10.0)?;
         check(s.reflex_delay, "reflex_delay (s)", 0.0, 0.5)?;
-        for (syn, n) in [(&im.flexion_synergy, "flexion_synergy"), (&im.extension_synergy, "extension_synergy")] {
+        for (syn, n) in [
+            (&im.flexion_synergy, "flexion_synergy"),
+            (&im.extension_synergy, "extension_synergy"),
+        ] {
             check(syn.zeta, &format!("{n}_zeta"), 0.0, 100.0)?;
             if !(syn.phi_min.is_finite() && syn.phi_max.is_finite() && syn.phi_min < syn.phi_max) {
-                return Err(SettingsError(format!("{n}: phi_min must be below phi_max, got {} and {}", syn.phi_min, syn.phi_max)));
+                return Err(SettingsError(format!(
+                    "{n}: phi_min must be below phi_max, got {} and {}",
+                    syn.phi_min, syn.phi_max
+                )));
             }
         }
         let n = model.len();
@@ -297,7 +322,11 @@ impl VirtualArm {
         self.target = target;
         self.target_time = self.t;
         self.f_ext = force;
-        self.fes = if fes.is_finite() { fes.clamp(0.0, 1.0) } else { 0.0 };
+        self.fes = if fes.is_finite() {
+            fes.clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
     }
 
     /// Musculotendon lengths -> moment arms -> muscle torque at the current state.
@@ -414,20 +443,26 @@ impl VirtualArm {
         let sk = self.model.skeleton;
         let hand = [Marker::hand(&sk)];
         // 1. Feed-forward: the target `activation_lead` ahead, by weighted IK (hand marker).
-        let tg = self.target.ahead(self.t - self.target_time + c.activation_lead);
+        let tg = self
+            .target
+            .ahead(self.t - self.target_time + c.activation_lead);
         let q_ff = sk.ik_weighted(&hand, &[tg.pos], &[1.0], self.q);
         let j_ff = sk.jacobian(q_ff);
         let qd_ff = solve2(&j_ff, tg.vel);
         let jdqd = sk.jdot_qdot(q_ff, qd_ff);
         let qdd_ff = solve2(&j_ff, [tg.acc[0] - jdqd[0], tg.acc[1] - jdqd[1]]);
         // 2. Delayed feedback on the sensed error.
-        self.sensed.at(self.t - c.sensory_delay, &mut self.scratch_h);
+        self.sensed
+            .at(self.t - c.sensory_delay, &mut self.scratch_h);
         let h = &self.scratch_h;
         let q_s = [h[H_Q], h[H_Q + 1]];
         let qd_s = [h[H_Q + 2], h[H_Q + 3]];
         let q_d = sk.ik_weighted(&hand, &[[h[H_T], h[H_T + 1]]], &[1.0], q_s);
         let qd_d = solve2(&sk.jacobian(q_d), [h[H_T + 2], h[H_T + 3]]);
-        let (kp, kd) = (c.feedback_frequency * c.feedback_frequency, 2.0 * c.feedback_damping * c.feedback_frequency);
+        let (kp, kd) = (
+            c.feedback_frequency * c.feedback_frequency,
+            2.0 * c.feedback_damping * c.feedback_frequency,
+        );
         let qdd = [
             qdd_ff[0] + kp * (q_d[0] - q_s[0]) + kd * (qd_d[0] - qd_s[0]),
             qdd_ff[1] + kp * (q_d[1] - q_s[1]) + kd * (qd_d[1] - qd_s[1]),
@@ -446,7 +481,10 @@ impl VirtualArm {
         let id = sk.inverse_dynamics(q_ff, qd_ff, qdd);
         let pas = sk.passive_moments(q_ff, qd_ff);
         let fx = sk.hand_force_torques(q_ff, f_hat);
-        let tau = [k_limb * id[0] - pas[0] - fx[0], k_limb * id[1] - pas[1] - fx[1]];
+        let tau = [
+            k_limb * id[0] - pas[0] - fx[0],
+            k_limb * id[1] - pas[1] - fx[1],
+        ];
         self.tau_req = tau;
         // 3. Static optimisation with each muscle's force-length-velocity at the current state.
         let mut tau_pass = [0.0; 2];
@@ -463,7 +501,13 @@ impl VirtualArm {
             self.lb[i] = floor;
             self.ub[i] = 1.0;
         }
-        let res = self.so.solve(&self.cols, [tau[0] - tau_pass[0], tau[1] - tau_pass[1]], &self.lb, &self.ub, &mut self.a_cmd);
+        let res = self.so.solve(
+            &self.cols,
+            [tau[0] - tau_pass[0], tau[1] - tau_pass[1]],
+            &self.lb,
+            &self.ub,
+            &mut self.a_cmd,
+        );
         self.shortfall = res.shortfall;
         self.so_iterations = res.iterations;
         self.a_so.copy_from_slice(&self.a_cmd);
@@ -472,14 +516,19 @@ impl VirtualArm {
         self.apply_synergies();
         // 5. Signal-dependent noise with a correlation time (OU process), clipped at 0 and 1.
         let e = self.subject.error;
-        let rho = if e.noise_correlation_time > 0.0 { (-c.control_interval / e.noise_correlation_time).exp() } else { 0.0 };
+        let rho = if e.noise_correlation_time > 0.0 {
+            (-c.control_interval / e.noise_correlation_time).exp()
+        } else {
+            0.0
+        };
         let sig = (1.0 - rho * rho).sqrt();
         for i in 0..self.model.len() {
             self.noise[i] = rho * self.noise[i] + sig * self.rng.normal();
             let a = (self.a_cmd[i] * (1.0 + e.noise_coefficient * self.noise[i])).clamp(0.0, 1.0);
             self.a_cmd[i] = a;
             // 6. Excitation reaching the wanted activation `activation_lead` ahead.
-            self.u_neural[i] = muscle::invert_activation(&self.model.consts[i], self.act[i], a, c.activation_lead);
+            self.u_neural[i] =
+                muscle::invert_activation(&self.model.consts[i], self.act[i], a, c.activation_lead);
         }
     }
 
@@ -508,7 +557,7 @@ impl VirtualArm {
     /// Advance by `h` seconds (split into equal internal steps of at most `max_step`) with the
     /// inputs held. Returns the number of internal steps.
     pub fn step(&mut self, h: f64) -> usize {
-        if !(h > 0.0) {
+        if h.is_nan() || h <= 0.0 {
             return 0;
         }
         let n = ((h / self.max_step) - 1e-9).ceil().max(1.0) as usize;
@@ -550,7 +599,8 @@ impl VirtualArm {
         let sp = self.subject.impairment.spasticity;
         let n_sp = self.model.groups.spastic.len();
         if sp.gain > 0.0 && n_sp > 0 {
-            self.reflex.at(self.t - sp.reflex_delay, &mut self.scratch_r);
+            self.reflex
+                .at(self.t - sp.reflex_delay, &mut self.scratch_r);
         }
         if h != self.decay_h {
             self.decay_h = h;
@@ -589,7 +639,10 @@ impl VirtualArm {
             let sk = &self.model.skeleton;
             let pas = sk.passive_moments(self.q, self.qd);
             let fx = sk.hand_force_torques(self.q, self.f_ext);
-            let tau = [self.tau_muscle[0] + pas[0] + fx[0], self.tau_muscle[1] + pas[1] + fx[1]];
+            let tau = [
+                self.tau_muscle[0] + pas[0] + fx[0],
+                self.tau_muscle[1] + pas[1] + fx[1],
+            ];
             (self.q, self.qd) = sk.step_semi_implicit(self.q, self.qd, tau, h);
         }
         // Fibres: implicit Euler on the force balance at the new musculotendon lengths.
@@ -599,7 +652,15 @@ impl VirtualArm {
             let p = &self.model.paths[i];
             let l = p.length(self.q);
             let guess = 2.0 * self.x[i] - self.x_prev[i];
-            let s = muscle::implicit_fibre_step(c, self.act[i], self.fce_scale[i], l, self.x[i], guess, h);
+            let s = muscle::implicit_fibre_step(
+                c,
+                self.act[i],
+                self.fce_scale[i],
+                l,
+                self.x[i],
+                guess,
+                h,
+            );
             self.newton_iterations += s.iterations as u64;
             self.x_prev[i] = self.x[i];
             self.vfib[i] = (s.x - self.x[i]) / h;

@@ -17,7 +17,14 @@ pub struct History {
 impl History {
     /// A buffer for `width` signals and `cap` samples.
     pub fn new(width: usize, cap: usize) -> History {
-        History { width, cap: cap.max(2), times: vec![0.0; cap.max(2)], data: vec![0.0; width * cap.max(2)], head: 0, len: 0 }
+        History {
+            width,
+            cap: cap.max(2),
+            times: vec![0.0; cap.max(2)],
+            data: vec![0.0; width * cap.max(2)],
+            head: 0,
+            len: 0,
+        }
     }
 
     /// Forget every sample.
@@ -57,7 +64,11 @@ impl History {
         }
         let j = (i + 1) % self.cap;
         let tj = self.times[j];
-        let s = if tj > ti { ((t - ti) / (tj - ti)).clamp(0.0, 1.0) } else { 0.0 };
+        let s = if tj > ti {
+            ((t - ti) / (tj - ti)).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
         for k in 0..w {
             let a = self.data[i * w + k];
             out[k] = a + s * (self.data[j * w + k] - a);

@@ -87,8 +87,14 @@ pub struct ModelFile {
 }
 
 /// The groups an arm model must define.
-pub const REQUIRED_GROUPS: [&str; 6] =
-    ["spastic", "biceps", "triceps", "flexion_synergy", "extension_synergy", "fes"];
+pub const REQUIRED_GROUPS: [&str; 6] = [
+    "spastic",
+    "biceps",
+    "triceps",
+    "flexion_synergy",
+    "extension_synergy",
+    "fes",
+];
 
 /// Muscle groups as index lists.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
@@ -119,7 +125,9 @@ fn positive(v: f64, what: &str) -> Result<f64, ModelError> {
     if v.is_finite() && v > 0.0 {
         Ok(v)
     } else {
-        Err(ModelError(format!("{what} must be a positive finite number, got {v}")))
+        Err(ModelError(format!(
+            "{what} must be a positive finite number, got {v}"
+        )))
     }
 }
 
@@ -132,7 +140,8 @@ impl ArmModel {
 
     /// Parse and validate a model file.
     pub fn from_json(text: &str) -> Result<ArmModel, ModelError> {
-        let f: ModelFile = serde_json::from_str(text).map_err(|e| ModelError(format!("not a valid model file: {e}")))?;
+        let f: ModelFile = serde_json::from_str(text)
+            .map_err(|e| ModelError(format!("not a valid model file: {e}")))?;
         Self::from_file(&f)
     }
 
@@ -146,20 +155,35 @@ impl ArmModel {
     /// Validate and compile a parsed model file.
     pub fn from_file(f: &ModelFile) -> Result<ArmModel, ModelError> {
         let s = &f.skeleton;
-        for (seg, n) in [(&s.upper_arm, "skeleton.upper_arm"), (&s.forearm, "skeleton.forearm")] {
+        for (seg, n) in [
+            (&s.upper_arm, "skeleton.upper_arm"),
+            (&s.forearm, "skeleton.forearm"),
+        ] {
             positive(seg.length, &format!("{n}.length (m)"))?;
             positive(seg.mass, &format!("{n}.mass (kg)"))?;
             positive(seg.inertia_com, &format!("{n}.inertia_com (kg m^2)"))?;
             if !(seg.com.is_finite() && seg.com >= 0.0 && seg.com <= seg.length) {
-                return Err(ModelError(format!("{n}.com must lie between 0 and the segment length, got {}", seg.com)));
+                return Err(ModelError(format!(
+                    "{n}.com must lie between 0 and the segment length, got {}",
+                    seg.com
+                )));
             }
         }
-        for (r, n) in [(s.shoulder_range_deg, "skeleton.shoulder_range_deg"), (s.elbow_range_deg, "skeleton.elbow_range_deg")] {
+        for (r, n) in [
+            (s.shoulder_range_deg, "skeleton.shoulder_range_deg"),
+            (s.elbow_range_deg, "skeleton.elbow_range_deg"),
+        ] {
             if !(r[0].is_finite() && r[1].is_finite() && r[0] < r[1]) {
-                return Err(ModelError(format!("{n} must be [min, max] with min < max, got {r:?}")));
+                return Err(ModelError(format!(
+                    "{n} must be [min, max] with min < max, got {r:?}"
+                )));
             }
         }
-        for (v, n) in [(s.k_in, "skeleton.k_in"), (s.k_out, "skeleton.k_out"), (s.damping, "skeleton.damping")] {
+        for (v, n) in [
+            (s.k_in, "skeleton.k_in"),
+            (s.k_out, "skeleton.k_out"),
+            (s.damping, "skeleton.damping"),
+        ] {
             if !(v.is_finite() && v >= 0.0) {
                 return Err(ModelError(format!("{n} must be >= 0, got {v}")));
             }
@@ -175,28 +199,43 @@ impl ArmModel {
         let skeleton = Skeleton {
             upper_arm: s.upper_arm,
             forearm: s.forearm,
-            passive: [joint(s.shoulder_range_deg, s.neutral_deg[0]), joint(s.elbow_range_deg, s.neutral_deg[1])],
+            passive: [
+                joint(s.shoulder_range_deg, s.neutral_deg[0]),
+                joint(s.elbow_range_deg, s.neutral_deg[1]),
+            ],
             shoulder: [0.0, 0.0],
         };
         if f.muscles.is_empty() {
             return Err(ModelError("muscles: at least one muscle is needed".into()));
         }
-        let qref = [f.reference_posture_deg[0] * rad, f.reference_posture_deg[1] * rad];
+        let qref = [
+            f.reference_posture_deg[0] * rad,
+            f.reference_posture_deg[1] * rad,
+        ];
         let offset = [f.path_offset_deg[0] * rad, f.path_offset_deg[1] * rad];
         let mut names = Vec::new();
         let mut params = Vec::new();
         let mut paths = Vec::new();
         for (i, m) in f.muscles.iter().enumerate() {
             let n = format!("muscles[{i}] ({})", m.name);
-            if m.name.is_empty() || !m.name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') {
-                return Err(ModelError(format!("{n}.name must be non-empty ASCII letters, digits or '_'")));
+            if m.name.is_empty()
+                || !m
+                    .name
+                    .chars()
+                    .all(|c| c.is_ascii_alphanumeric() || c == '_')
+            {
+                return Err(ModelError(format!(
+                    "{n}.name must be non-empty ASCII letters, digits or '_'"
+                )));
             }
             if names.contains(&m.name) {
                 return Err(ModelError(format!("{n}.name is used twice")));
             }
             let pen = m.pennation_deg;
             if !(pen.is_finite() && (0.0..60.0).contains(&pen)) {
-                return Err(ModelError(format!("{n}.pennation_deg must be in [0, 60), got {pen}")));
+                return Err(ModelError(format!(
+                    "{n}.pennation_deg must be in [0, 60), got {pen}"
+                )));
             }
             let p = MuscleParams {
                 fmax: positive(m.fmax_n, &format!("{n}.fmax_n"))?,
@@ -208,14 +247,21 @@ impl ArmModel {
                 t_deact: positive(m.t_deact_ms, &format!("{n}.t_deact_ms"))? * 1e-3,
             };
             if p.t_act > p.t_deact {
-                return Err(ModelError(format!("{n}: t_act_ms must not exceed t_deact_ms (eq 2 needs c1 >= 0)")));
+                return Err(ModelError(format!(
+                    "{n}: t_act_ms must not exceed t_deact_ms (eq 2 needs c1 >= 0)"
+                )));
             }
             for v in m.path.shoulder.iter().chain(m.path.elbow.iter()) {
                 if !v.is_finite() {
                     return Err(ModelError(format!("{n}.path coefficients must be finite")));
                 }
             }
-            let mut path = PathPoly { a0: 0.0, c1: [m.path.shoulder[0], m.path.elbow[0]], c2: [m.path.shoulder[1], m.path.elbow[1]], offset };
+            let mut path = PathPoly {
+                a0: 0.0,
+                c1: [m.path.shoulder[0], m.path.elbow[0]],
+                c2: [m.path.shoulder[1], m.path.elbow[1]],
+                offset,
+            };
             path.a0 = match m.path.a0 {
                 Some(a0) => positive(a0, &format!("{n}.path.a0 (m)"))?,
                 None => p.lceopt * p.pennation.cos() + p.see_slack - path.length(qref),
@@ -225,9 +271,19 @@ impl ArmModel {
             paths.push(path);
         }
         let idx = |g: &str| -> Result<Vec<usize>, ModelError> {
-            let list = f.groups.get(g).ok_or_else(|| ModelError(format!("groups.{g} is missing (required: {REQUIRED_GROUPS:?})")))?;
+            let list = f.groups.get(g).ok_or_else(|| {
+                ModelError(format!(
+                    "groups.{g} is missing (required: {REQUIRED_GROUPS:?})"
+                ))
+            })?;
             list.iter()
-                .map(|m| names.iter().position(|n| n == m).ok_or_else(|| ModelError(format!("groups.{g} names '{m}', which is not a muscle of this model"))))
+                .map(|m| {
+                    names.iter().position(|n| n == m).ok_or_else(|| {
+                        ModelError(format!(
+                            "groups.{g} names '{m}', which is not a muscle of this model"
+                        ))
+                    })
+                })
                 .collect()
         };
         let groups = Groups {
@@ -239,10 +295,21 @@ impl ArmModel {
             fes: idx("fes")?,
         };
         if groups.biceps.is_empty() || groups.triceps.is_empty() {
-            return Err(ModelError("groups.biceps and groups.triceps must not be empty (eq 9's a_m)".into()));
+            return Err(ModelError(
+                "groups.biceps and groups.triceps must not be empty (eq 9's a_m)".into(),
+            ));
         }
         let consts = params.iter().map(MuscleConsts::new).collect();
-        Ok(ArmModel { name: f.name.clone(), skeleton, names, params, consts, paths, groups, reference_posture: qref })
+        Ok(ArmModel {
+            name: f.name.clone(),
+            skeleton,
+            names,
+            params,
+            consts,
+            paths,
+            groups,
+            reference_posture: qref,
+        })
     }
 
     /// Number of muscle elements.

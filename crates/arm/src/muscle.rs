@@ -120,7 +120,10 @@ pub fn force_velocity(v: f64) -> (f64, f64) {
 pub fn pee_force(c: &MuscleConsts, x: f64) -> (f64, f64) {
     let d = x - c.pee_slack;
     if d > 0.0 {
-        (c.pee_k1 * d + c.pee_k2 * d * d, c.pee_k1 + 2.0 * c.pee_k2 * d)
+        (
+            c.pee_k1 * d + c.pee_k2 * d * d,
+            c.pee_k1 + 2.0 * c.pee_k2 * d,
+        )
     } else {
         (c.pee_k1 * d, c.pee_k1)
     }
@@ -130,7 +133,10 @@ pub fn pee_force(c: &MuscleConsts, x: f64) -> (f64, f64) {
 #[inline]
 pub fn see_force(c: &MuscleConsts, e: f64) -> (f64, f64) {
     if e > 0.0 {
-        (c.see_k1 * e + c.see_k2 * e * e, c.see_k1 + 2.0 * c.see_k2 * e)
+        (
+            c.see_k1 * e + c.see_k2 * e * e,
+            c.see_k1 + 2.0 * c.see_k2 * e,
+        )
     } else {
         (c.see_k1 * e, c.see_k1)
     }
@@ -140,6 +146,10 @@ pub fn see_force(c: &MuscleConsts, e: f64) -> (f64, f64) {
 /// cos of pennation, d(projection)/dx in m, d(cos p)/dx).
 #[inline]
 pub fn fibre_geometry(c: &MuscleConsts, x: f64) -> (f64, f64, f64, f64) {
+    if c.sin_p0_sq == 0.0 {
+        // Parallel-fibred muscle: no square root needed.
+        return (c.lceopt * x, 1.0, c.lceopt, 0.0);
+    }
     let r = (x * x - c.sin_p0_sq).sqrt();
     let cosp = r / x;
     (
@@ -178,7 +188,15 @@ pub const NEWTON_MAX: u32 = 8;
 /// v = v0 + dv_dx x (so implicit Euler, v = (x - x_prev)/h, and a given velocity, dv_dx = 0,
 /// share the code).
 #[inline]
-fn residual(c: &MuscleConsts, a: f64, fce_scale: f64, l_mtu: f64, x: f64, v: f64, dv_dx: f64) -> (f64, f64, f64) {
+fn residual(
+    c: &MuscleConsts,
+    a: f64,
+    fce_scale: f64,
+    l_mtu: f64,
+    x: f64,
+    v: f64,
+    dv_dx: f64,
+) -> (f64, f64, f64, f64) {
     let (f1, df1) = force_length(x);
     let (f2, df2) = force_velocity(v);
     let (f3, df3) = pee_force(c, x);
@@ -189,7 +207,7 @@ fn residual(c: &MuscleConsts, a: f64, fce_scale: f64, l_mtu: f64, x: f64, v: f64
     let dfib = af * (df1 * f2 + f1 * df2 * dv_dx) + df3 + BETA * dv_dx;
     let r = fib * cosp - f4;
     let dr = dfib * cosp + fib * dcosp + df4 * dproj;
-    (r, dr, f4)
+    (r, dr, f4, -df4 * dproj)
 }
 
 /// Largest fibre length (L_CEopt) the solvers consider: far beyond any force-producing length.
@@ -219,7 +237,7 @@ fn solve_balance(
     let mut it = 0;
     while it < max_it {
         let v = (x - x_prev) * inv_h + v_fixed;
-        let (r, dr, _) = residual(c, a, fce_scale, l_mtu, x, v, inv_h);
+        let (r, dr, f4, df4) = residual(c, a, fce_scale, l_mtu, x, v, inv_h);
         it += 1;
         if r < 0.0 {
             lo = x;
@@ -229,8 +247,12 @@ fn solve_balance(
         if dr > 0.0 {
             let step = r / dr;
             if step.abs() < tol {
-                x -= step;
-                break;
+                // The tendon force at the final x, to first order (the error is O(step^2)).
+                return FibreSolve {
+                    x: x - step,
+                    force_n: (f4 - df4 * step) * c.fmax,
+                    iterations: it,
+                };
             }
             let xn = x - step;
             if xn > lo && xn < hi {
@@ -245,7 +267,11 @@ fn solve_balance(
     }
     let (proj, ..) = fibre_geometry(c, x);
     let (f, _) = see_force(c, l_mtu - proj - c.see_slack);
-    FibreSolve { x, force_n: f * c.fmax, iterations: it }
+    FibreSolve {
+        x,
+        force_n: f * c.fmax,
+        iterations: it,
+    }
 }
 
 /// One implicit-Euler step of the fibre (DAS3 contraction dynamics): find the fibre length x at
@@ -263,13 +289,30 @@ pub fn implicit_fibre_step(
     x_guess: f64,
     h: f64,
 ) -> FibreSolve {
-    solve_balance(c, a, fce_scale, l_mtu, x_prev, 1.0 / h, 0.0, x_guess, NEWTON_TOL, NEWTON_MAX)
+    solve_balance(
+        c,
+        a,
+        fce_scale,
+        l_mtu,
+        x_prev,
+        1.0 / h,
+        0.0,
+        x_guess,
+        NEWTON_TOL,
+        NEWTON_MAX,
+    )
 }
 
 /// Fibre length at which the muscle is in force balance with a given fibre velocity `v`
 /// (L_CEopt/s; 0 = isometric), activation `a` and musculotendon length `l_mtu` (m): used for
 /// initial states and isometric strength.
-pub fn equilibrium_fibre_length(c: &MuscleConsts, a: f64, fce_scale: f64, l_mtu: f64, v: f64) -> FibreSolve {
+pub fn equilibrium_fibre_length(
+    c: &MuscleConsts,
+    a: f64,
+    fce_scale: f64,
+    l_mtu: f64,
+    v: f64,
+) -> FibreSolve {
     // Start from the rigid-tendon fibre length.
     let t = ((l_mtu - c.see_slack) / c.lceopt).max(0.0);
     let x0 = (t * t + c.sin_p0_sq).sqrt();
@@ -324,7 +367,11 @@ pub fn invert_activation(c: &MuscleConsts, a0: f64, a_target: f64, tau: f64) -> 
             lo = u;
         }
         let dg = 1.0 - e - (a0 - u) * e * c.c1 * tau;
-        let mut un = if dg > 0.0 { u - gu / dg } else { 0.5 * (lo + hi) };
+        let mut un = if dg > 0.0 {
+            u - gu / dg
+        } else {
+            0.5 * (lo + hi)
+        };
         if !(un > lo && un < hi) {
             un = 0.5 * (lo + hi);
         }

@@ -1,10 +1,10 @@
 //! The planar two-link skeleton in the horizontal plane (no gravity): shoulder horizontal
-//! flexion/extension q[0] and elbow flexion q[1].
+//! flexion/extension `q[0]` and elbow flexion `q[1]`.
 //!
 //! Frames: the shoulder is at `shoulder` in the table frame (origin at robot axis A, x to the
-//! subject's right, y away from the subject). q[0] is the angle of the upper arm from +x,
+//! subject's right, y away from the subject). `q[0]` is the angle of the upper arm from +x,
 //! counter-clockwise seen from above (increasing = horizontal flexion/adduction of a right
-//! arm); q[1] is the elbow angle between the upper arm and the forearm (0 = straight,
+//! arm); `q[1]` is the elbow angle between the upper arm and the forearm (0 = straight,
 //! increasing = flexion). The hand point is at the forearm length from the elbow.
 
 use serde::{Deserialize, Serialize};
@@ -82,7 +82,9 @@ impl Skeleton {
     #[inline]
     fn consts(&self) -> (f64, f64, f64) {
         let (u, f) = (&self.upper_arm, &self.forearm);
-        let al = u.inertia_com + f.inertia_com + u.mass * u.com * u.com
+        let al = u.inertia_com
+            + f.inertia_com
+            + u.mass * u.com * u.com
             + f.mass * (u.length * u.length + f.com * f.com);
         let be = f.mass * u.length * f.com;
         let de = f.inertia_com + f.mass * f.com * f.com;
@@ -93,7 +95,10 @@ impl Skeleton {
     #[inline]
     pub fn elbow(&self, q: [f64; 2]) -> [f64; 2] {
         let l1 = self.upper_arm.length;
-        [self.shoulder[0] + l1 * q[0].cos(), self.shoulder[1] + l1 * q[0].sin()]
+        [
+            self.shoulder[0] + l1 * q[0].cos(),
+            self.shoulder[1] + l1 * q[0].sin(),
+        ]
     }
 
     /// Hand position in the table frame (m).
@@ -113,7 +118,10 @@ impl Skeleton {
         let (l1, l2) = (self.upper_arm.length, self.forearm.length);
         let (s1, c1) = q[0].sin_cos();
         let (s12, c12) = (q[0] + q[1]).sin_cos();
-        [[-l1 * s1 - l2 * s12, -l2 * s12], [l1 * c1 + l2 * c12, l2 * c12]]
+        [
+            [-l1 * s1 - l2 * s12, -l2 * s12],
+            [l1 * c1 + l2 * c12, l2 * c12],
+        ]
     }
 
     /// The velocity-product term of the hand acceleration, Jdot(q, qd) qd (m/s^2).
@@ -124,14 +132,20 @@ impl Skeleton {
         let (s12, c12) = (q[0] + q[1]).sin_cos();
         let w1 = qd[0] * qd[0];
         let w12 = (qd[0] + qd[1]) * (qd[0] + qd[1]);
-        [-l1 * c1 * w1 - l2 * c12 * w12, -l1 * s1 * w1 - l2 * s12 * w12]
+        [
+            -l1 * c1 * w1 - l2 * c12 * w12,
+            -l1 * s1 * w1 - l2 * s12 * w12,
+        ]
     }
 
     /// Hand velocity (m/s).
     #[inline]
     pub fn hand_velocity(&self, q: [f64; 2], qd: [f64; 2]) -> [f64; 2] {
         let j = self.jacobian(q);
-        [j[0][0] * qd[0] + j[0][1] * qd[1], j[1][0] * qd[0] + j[1][1] * qd[1]]
+        [
+            j[0][0] * qd[0] + j[0][1] * qd[1],
+            j[1][0] * qd[0] + j[1][1] * qd[1],
+        ]
     }
 
     /// Joint-space mass matrix M(q) (kg m^2).
@@ -156,7 +170,10 @@ impl Skeleton {
     /// Passive joint moments (N m).
     #[inline]
     pub fn passive_moments(&self, q: [f64; 2], qd: [f64; 2]) -> [f64; 2] {
-        [self.passive[0].moment(q[0], qd[0]), self.passive[1].moment(q[1], qd[1])]
+        [
+            self.passive[0].moment(q[0], qd[0]),
+            self.passive[1].moment(q[1], qd[1]),
+        ]
     }
 
     /// Kinetic energy (J).
@@ -188,7 +205,13 @@ impl Skeleton {
     /// One semi-implicit (symplectic) Euler step of the free skeleton under applied torques
     /// `tau` (N m): qd += h qdd(q, qd, tau); q += h qd. Returns the new (q, qd).
     #[inline]
-    pub fn step_semi_implicit(&self, q: [f64; 2], qd: [f64; 2], tau: [f64; 2], h: f64) -> ([f64; 2], [f64; 2]) {
+    pub fn step_semi_implicit(
+        &self,
+        q: [f64; 2],
+        qd: [f64; 2],
+        tau: [f64; 2],
+        h: f64,
+    ) -> ([f64; 2], [f64; 2]) {
         let qdd = self.forward_dynamics(q, qd, tau);
         let qd = [qd[0] + h * qdd[0], qd[1] + h * qdd[1]];
         ([q[0] + h * qd[0], q[1] + h * qd[1]], qd)
@@ -198,7 +221,10 @@ impl Skeleton {
     #[inline]
     pub fn hand_force_torques(&self, q: [f64; 2], f: [f64; 2]) -> [f64; 2] {
         let j = self.jacobian(q);
-        [j[0][0] * f[0] + j[1][0] * f[1], j[0][1] * f[0] + j[1][1] * f[1]]
+        [
+            j[0][0] * f[0] + j[1][0] * f[1],
+            j[0][1] * f[0] + j[1][1] * f[1],
+        ]
     }
 
     /// Position of a marker fixed to a segment (`segment` 0 = upper arm, 1 = forearm) at local
@@ -210,7 +236,10 @@ impl Skeleton {
             (self.elbow(q), q[0] + q[1])
         };
         let (s, c) = ang.sin_cos();
-        [origin[0] + c * m.local[0] - s * m.local[1], origin[1] + s * m.local[0] + c * m.local[1]]
+        [
+            origin[0] + c * m.local[0] - s * m.local[1],
+            origin[1] + s * m.local[0] + c * m.local[1],
+        ]
     }
 
     fn marker_jacobian(&self, q: [f64; 2], m: &Marker) -> Mat2 {
@@ -227,7 +256,7 @@ impl Skeleton {
     }
 
     /// Closed-form inverse kinematics of the hand point (m, table frame), elbow-flexed branch
-    /// (q[1] in [0, pi], the right arm's). Out-of-reach points give the nearest reachable
+    /// (`q[1]` in `[0, pi]`, the right arm's). Out-of-reach points give the nearest reachable
     /// posture along the ray from the shoulder.
     #[inline]
     pub fn ik_hand(&self, p: [f64; 2]) -> [f64; 2] {
@@ -244,7 +273,13 @@ impl Skeleton {
     /// min_q sum_i w_i |x_i^exp - x_i(q)|^2 over the markers. A hand marker alone has the closed
     /// form [`Skeleton::ik_hand`]; otherwise Gauss-Newton from the closed form of the
     /// highest-weighted hand marker (or from `q0`).
-    pub fn ik_weighted(&self, markers: &[Marker], targets: &[[f64; 2]], weights: &[f64], q0: [f64; 2]) -> [f64; 2] {
+    pub fn ik_weighted(
+        &self,
+        markers: &[Marker],
+        targets: &[[f64; 2]],
+        weights: &[f64],
+        q0: [f64; 2],
+    ) -> [f64; 2] {
         let active = weights.iter().filter(|w| **w > 0.0).count();
         let hand_idx = (0..markers.len()).find(|&i| weights[i] > 0.0 && markers[i].is_hand(self));
         if active == 1 {
@@ -297,7 +332,10 @@ pub struct Marker {
 impl Marker {
     /// The hand marker of a skeleton.
     pub fn hand(sk: &Skeleton) -> Marker {
-        Marker { segment: 1, local: [sk.forearm.length, 0.0] }
+        Marker {
+            segment: 1,
+            local: [sk.forearm.length, 0.0],
+        }
     }
 
     fn is_hand(&self, sk: &Skeleton) -> bool {

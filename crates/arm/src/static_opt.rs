@@ -36,7 +36,11 @@ pub struct StaticOptimizer {
 
 impl Default for StaticOptimizer {
     fn default() -> Self {
-        StaticOptimizer { y: [0.0; 2], reserve_rel: 1e-10, max_iterations: 60 }
+        StaticOptimizer {
+            y: [0.0; 2],
+            reserve_rel: 1e-10,
+            max_iterations: 60,
+        }
     }
 }
 
@@ -59,7 +63,8 @@ fn psi(z: f64, lo: f64, hi: f64) -> f64 {
 impl StaticOptimizer {
     /// The reserve's regularisation eps = 1 / W for these columns.
     pub fn epsilon(&self, cols: &[[f64; 2]]) -> f64 {
-        let s: f64 = cols.iter().map(|c| c[0] * c[0] + c[1] * c[1]).sum::<f64>() / cols.len().max(1) as f64;
+        let s: f64 =
+            cols.iter().map(|c| c[0] * c[0] + c[1] * c[1]).sum::<f64>() / cols.len().max(1) as f64;
         (self.reserve_rel * s).max(1e-300)
     }
 
@@ -68,7 +73,14 @@ impl StaticOptimizer {
         self.y = [0.0; 2];
     }
 
-    fn objective(cols: &[[f64; 2]], lb: &[f64], ub: &[f64], b: [f64; 2], eps: f64, y: [f64; 2]) -> f64 {
+    fn objective(
+        cols: &[[f64; 2]],
+        lb: &[f64],
+        ub: &[f64],
+        b: [f64; 2],
+        eps: f64,
+        y: [f64; 2],
+    ) -> f64 {
         let mut f = 0.5 * eps * (y[0] * y[0] + y[1] * y[1]) - b[0] * y[0] - b[1] * y[1];
         for (i, c) in cols.iter().enumerate() {
             f += psi(c[0] * y[0] + c[1] * y[1], lb[i], ub[i]);
@@ -79,10 +91,21 @@ impl StaticOptimizer {
     /// Solve for the activations `a` (written into `a`, length n) given the columns
     /// `cols[i]` = torque (N m) per unit activation of muscle i, the wanted muscle torque `b`
     /// (N m) and bounds. Requires lb <= ub.
-    pub fn solve(&mut self, cols: &[[f64; 2]], b: [f64; 2], lb: &[f64], ub: &[f64], a: &mut [f64]) -> SoResult {
+    pub fn solve(
+        &mut self,
+        cols: &[[f64; 2]],
+        b: [f64; 2],
+        lb: &[f64],
+        ub: &[f64],
+        a: &mut [f64],
+    ) -> SoResult {
         let eps = self.epsilon(cols);
         let tol = 1e-12 * (1.0 + b[0].abs() + b[1].abs());
-        let mut y = if self.y[0].is_finite() && self.y[1].is_finite() { self.y } else { [0.0; 2] };
+        let mut y = if self.y[0].is_finite() && self.y[1].is_finite() {
+            self.y
+        } else {
+            [0.0; 2]
+        };
         let mut it = 0;
         let mut converged = false;
         loop {
@@ -112,7 +135,10 @@ impl StaticOptimizer {
             }
             it += 1;
             let det = h[0][0] * h[1][1] - h[0][1] * h[1][0];
-            let d = [-(h[1][1] * g[0] - h[0][1] * g[1]) / det, -(h[0][0] * g[1] - h[1][0] * g[0]) / det];
+            let d = [
+                -(h[1][1] * g[0] - h[0][1] * g[1]) / det,
+                -(h[0][0] * g[1] - h[1][0] * g[0]) / det,
+            ];
             let slope = g[0] * d[0] + g[1] * d[1];
             let f0 = Self::objective(cols, lb, ub, b, eps, y);
             let mut t = 1.0;
@@ -147,6 +173,10 @@ impl StaticOptimizer {
             made[1] += c[1] * ai;
         }
         self.y = y;
-        SoResult { shortfall: [b[0] - made[0], b[1] - made[1]], iterations: it, converged }
+        SoResult {
+            shortfall: [b[0] - made[0], b[1] - made[1]],
+            iterations: it,
+            converged,
+        }
     }
 }

@@ -30,7 +30,8 @@ pub fn max_isometric_endpoint_force(model: &ArmModel, mu: f64, q: [f64; 2], dir:
     let mut a = vec![0.0; n];
     let mut so = StaticOptimizer::default();
     so.reserve_rel = 1e-12;
-    let hi0: f64 = cols.iter().map(|c| c[0].abs() + c[1].abs()).sum::<f64>() / (jt[0].abs() + jt[1].abs()).max(1e-9);
+    let hi0: f64 = cols.iter().map(|c| c[0].abs() + c[1].abs()).sum::<f64>()
+        / (jt[0].abs() + jt[1].abs()).max(1e-9);
     let feasible = |so: &mut StaticOptimizer, a: &mut [f64], lam: f64| {
         let b = [lam * jt[0] - base[0], lam * jt[1] - base[1]];
         so.reset();

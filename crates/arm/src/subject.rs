@@ -13,7 +13,8 @@ pub struct ControllerParams {
     /// Proprioceptive/visual feedback delay of the sensed error (s); ~30 ms proprioceptive.
     pub sensory_delay: f64,
     /// Natural frequency of the delayed PD feedback (rad/s): Kp = w^2, Kd = 2 zeta w. Stable for
-    /// w x delay below about 0.3-0.4 rad (FINDINGS.md; measured here: see the crate docs).
+    /// w x delay below about 0.3-0.4 rad (FINDINGS.md; measured here: about 0.55-0.8 rad,
+    /// see the crate docs).
     pub feedback_frequency: f64,
     /// Damping ratio of the feedback.
     pub feedback_damping: f64,
@@ -103,7 +104,7 @@ impl Synergy {
     #[inline]
     pub fn shape(&self, phi: f64) -> f64 {
         let span = self.phi_max - self.phi_min;
-        if !(span > 0.0) || phi < self.phi_min || phi >= self.phi_max {
+        if span.is_nan() || span <= 0.0 || phi < self.phi_min || phi >= self.phi_max {
             return 0.0;
         }
         let mid = 0.5 * (self.phi_min + self.phi_max);
@@ -162,18 +163,36 @@ const DEG: f64 = std::f64::consts::PI / 180.0;
 /// the paper's ellipse shows a few millimetres of time-aligned error, as people do (the paper's
 /// unimpaired RMSE of ~3-4 mm in FML mode; FINDINGS.md: 4.5-4.8 mm time-aligned / 2.4-2.6 mm
 /// path with floor 0.1 and noise 0.2).
-pub const UNIMPAIRED_ERROR: ErrorModel = ErrorModel { noise_coefficient: 0.2, noise_correlation_time: 0.02, cocontraction: 0.02 };
+pub const UNIMPAIRED_ERROR: ErrorModel = ErrorModel {
+    noise_coefficient: 0.2,
+    noise_correlation_time: 0.02,
+    cocontraction: 0.02,
+};
 
 /// Post-stroke error model: co-contraction doubled (stroke raises antagonist co-activation:
 /// Dewald et al. 1995, Chae et al. 2002) and noise coefficient 0.3 (more variable force in the
 /// paretic arm).
-pub const STROKE_ERROR: ErrorModel = ErrorModel { noise_coefficient: 0.3, noise_correlation_time: 0.02, cocontraction: 0.04 };
+pub const STROKE_ERROR: ErrorModel = ErrorModel {
+    noise_coefficient: 0.3,
+    noise_correlation_time: 0.02,
+    cocontraction: 0.04,
+};
 
 /// No spasticity.
-pub const NO_SPASTICITY: Spasticity = Spasticity { gain: 0.0, w_slow: 0.5, lambda_l: 1.1, lambda_v: 0.01, reflex_delay: 0.030 };
+pub const NO_SPASTICITY: Spasticity = Spasticity {
+    gain: 0.0,
+    w_slow: 0.5,
+    lambda_l: 1.1,
+    lambda_v: 0.01,
+    reflex_delay: 0.030,
+};
 
 /// No synergy (zeta 0), elbow window 40-150 degrees when switched on.
-pub const NO_SYNERGY: Synergy = Synergy { zeta: 0.0, phi_min: 40.0 * DEG, phi_max: 150.0 * DEG };
+pub const NO_SYNERGY: Synergy = Synergy {
+    zeta: 0.0,
+    phi_min: 40.0 * DEG,
+    phi_max: 150.0 * DEG,
+};
 
 impl Subject {
     /// All subjects in enumeration order.
@@ -198,7 +217,12 @@ impl Subject {
             .iter()
             .position(|n| *n == name)
             .map(|i| Subject::ALL[i])
-            .ok_or_else(|| format!("unknown subject '{name}': expected one of {}", SUBJECT_NAMES.join(", ")))
+            .ok_or_else(|| {
+                format!(
+                    "unknown subject '{name}': expected one of {}",
+                    SUBJECT_NAMES.join(", ")
+                )
+            })
     }
 
     /// The preset's parameters (each documented where it is set).
@@ -209,7 +233,11 @@ impl Subject {
             flexion_synergy: NO_SYNERGY,
             extension_synergy: NO_SYNERGY,
         };
-        let mut p = SubjectParams { controller: ControllerParams::default(), error: STROKE_ERROR, impairment: healthy };
+        let mut p = SubjectParams {
+            controller: ControllerParams::default(),
+            error: STROKE_ERROR,
+            impairment: healthy,
+        };
         match self {
             Subject::Unimpaired => p.error = UNIMPAIRED_ERROR,
             // Eq 7 as printed: mu = 0.25 / 0.125 / 0.0625 (paper ref [21]).
@@ -219,8 +247,18 @@ impl Subject {
             Subject::Spasticity => {
                 p.impairment.spasticity = SPASTICITY_PRESET;
             }
-            Subject::FlexionSynergy => p.impairment.flexion_synergy = Synergy { zeta: SYNERGY_ZETA, ..NO_SYNERGY },
-            Subject::ExtensionSynergy => p.impairment.extension_synergy = Synergy { zeta: SYNERGY_ZETA, ..NO_SYNERGY },
+            Subject::FlexionSynergy => {
+                p.impairment.flexion_synergy = Synergy {
+                    zeta: SYNERGY_ZETA,
+                    ..NO_SYNERGY
+                }
+            }
+            Subject::ExtensionSynergy => {
+                p.impairment.extension_synergy = Synergy {
+                    zeta: SYNERGY_ZETA,
+                    ..NO_SYNERGY
+                }
+            }
         }
         p
     }
@@ -232,7 +270,13 @@ impl Subject {
 /// Length threshold 1.1 L_CEopt (the fibres sit at about 1.0 at the ellipse centre). The gain
 /// gives a velocity sensitivity of gamma wF / (lambda_V Vmax) = 0.05 excitation per L_CEopt/s,
 /// inside FINDINGS.md's narrow window (0.03-0.1: mm errors; 0.3: tens of mm; >= 1: clonus).
-pub const SPASTICITY_PRESET: Spasticity = Spasticity { gain: 0.01, w_slow: 0.5, lambda_l: 1.1, lambda_v: 0.01, reflex_delay: 0.030 };
+pub const SPASTICITY_PRESET: Spasticity = Spasticity {
+    gain: 0.01,
+    w_slow: 0.5,
+    lambda_l: 1.1,
+    lambda_v: 0.01,
+    reflex_delay: 0.030,
+};
 
 /// Synergy gain: the paper's zeta = 0.1 acted on 3-D DAS3 activations with gravity; here the
 /// commanded biceps/triceps activations are about the co-contraction floor (0.1), so zeta is

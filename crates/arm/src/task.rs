@@ -35,7 +35,8 @@ impl Ellipse {
         let mut theta = Vec::with_capacity(N_TABLE + 1);
         let mut arc = Vec::with_capacity(N_TABLE + 1);
         let t0 = -std::f64::consts::FRAC_PI_2;
-        let speed = |t: f64| (semi_x * semi_x * t.sin().powi(2) + semi_y * semi_y * t.cos().powi(2)).sqrt();
+        let speed =
+            |t: f64| (semi_x * semi_x * t.sin().powi(2) + semi_y * semi_y * t.cos().powi(2)).sqrt();
         let dt = 2.0 * std::f64::consts::PI / N_TABLE as f64;
         let mut s = 0.0;
         for k in 0..=N_TABLE {
@@ -47,7 +48,14 @@ impl Ellipse {
             theta.push(t);
             arc.push(s);
         }
-        Ellipse { centre, semi_y, semi_x, period, theta, arc }
+        Ellipse {
+            centre,
+            semi_y,
+            semi_x,
+            period,
+            theta,
+            arc,
+        }
     }
 
     /// Perimeter (m).
@@ -56,7 +64,10 @@ impl Ellipse {
     }
 
     fn point(&self, t: f64) -> [f64; 2] {
-        [self.centre[0] + self.semi_x * t.cos(), self.centre[1] + self.semi_y * t.sin()]
+        [
+            self.centre[0] + self.semi_x * t.cos(),
+            self.centre[1] + self.semi_y * t.sin(),
+        ]
     }
 
     /// Target position, velocity and acceleration at time `time` (s) from the start.
@@ -64,7 +75,10 @@ impl Ellipse {
         let l = self.perimeter();
         let v = l / self.period;
         let s = (v * time).rem_euclid(l);
-        let k = match self.arc.binary_search_by(|a| a.partial_cmp(&s).unwrap_or(std::cmp::Ordering::Less)) {
+        let k = match self
+            .arc
+            .binary_search_by(|a| a.partial_cmp(&s).unwrap_or(std::cmp::Ordering::Less))
+        {
             Ok(k) => k,
             Err(k) => k.max(1) - 1,
         }
@@ -142,7 +156,15 @@ pub struct FmlLoad {
 impl FmlLoad {
     /// The paper's FML load (1.5 kg, 30 N s/m) on a 3000 N/m, 20 N s/m strap, at rest on the hand.
     pub fn paper(hand: [f64; 2], hand_vel: [f64; 2]) -> FmlLoad {
-        FmlLoad { mass: 1.5, damping: 30.0, strap_stiffness: 3000.0, strap_damping: 20.0, pos: hand, vel: hand_vel, substeps: 10 }
+        FmlLoad {
+            mass: 1.5,
+            damping: 30.0,
+            strap_stiffness: 3000.0,
+            strap_damping: 20.0,
+            pos: hand,
+            vel: hand_vel,
+            substeps: 10,
+        }
     }
 
     /// Advance by `h` with the hand moving at constant velocity from `hand`; returns the mean
@@ -154,7 +176,8 @@ impl FmlLoad {
             let tau = k as f64 * dt;
             for j in 0..2 {
                 let xh = hand[j] + hand_vel[j] * tau;
-                let fs = self.strap_stiffness * (xh - self.pos[j]) + self.strap_damping * (hand_vel[j] - self.vel[j]);
+                let fs = self.strap_stiffness * (xh - self.pos[j])
+                    + self.strap_damping * (hand_vel[j] - self.vel[j]);
                 let acc = (fs - self.damping * self.vel[j]) / self.mass;
                 self.vel[j] += dt * acc;
                 self.pos[j] += dt * self.vel[j];
@@ -199,7 +222,11 @@ pub fn run_trial(
 ) -> TrialErrors {
     let tg0 = ellipse.target(0.0);
     arm.initialize(0.0, tg0, [0.0; 2], 0.0);
-    let mut load = if with_load { Some(FmlLoad::paper(arm.hand(), arm.hand_velocity())) } else { None };
+    let mut load = if with_load {
+        Some(FmlLoad::paper(arm.hand(), arm.hand_velocity()))
+    } else {
+        None
+    };
     let mut f = [0.0; 2];
     let steps = (duration / h).round() as usize;
     let (mut se, mut sp, mut mx, mut n) = (0.0, 0.0, 0.0f64, 0usize);
@@ -226,5 +253,13 @@ pub fn run_trial(
         }
     }
     let n = n.max(1) as f64;
-    TrialErrors { rmse: (se / n).sqrt(), path_rmse: (sp / n).sqrt(), max_error: mx, hand: Vec2Stats { mean_dx: dx / n, mean_dy: dy / n } }
+    TrialErrors {
+        rmse: (se / n).sqrt(),
+        path_rmse: (sp / n).sqrt(),
+        max_error: mx,
+        hand: Vec2Stats {
+            mean_dx: dx / n,
+            mean_dy: dy / n,
+        },
+    }
 }

@@ -4,7 +4,10 @@
 use pulsr_arm::strength::max_isometric_endpoint_force;
 use pulsr_arm::subject::Synergy;
 use pulsr_arm::task::{run_trial, Ellipse};
-use pulsr_arm::{ArmModel, Subject, SubjectParams, Target, VirtualArm, DEFAULT_SHOULDER, ELLIPSE_CENTRE_FROM_SHOULDER};
+use pulsr_arm::{
+    ArmModel, Subject, SubjectParams, Target, VirtualArm, DEFAULT_SHOULDER,
+    ELLIPSE_CENTRE_FROM_SHOULDER,
+};
 
 fn model() -> ArmModel {
     let mut m = ArmModel::default_model();
@@ -20,11 +23,17 @@ fn weakness_lowers_maximal_isometric_endpoint_force_by_its_factor() {
         for dir in [[1.0, 0.0], [0.0, 1.0], [-1.0, 0.0], [0.0, -1.0], [0.6, 0.8]] {
             let healthy = max_isometric_endpoint_force(&m, 1.0, q, dir);
             let weak = max_isometric_endpoint_force(&m, mu, q, dir);
-            assert!(healthy > 50.0, "implausibly weak healthy arm: {healthy} N along {dir:?}");
+            assert!(
+                healthy > 50.0,
+                "implausibly weak healthy arm: {healthy} N along {dir:?}"
+            );
             let ratio = weak / healthy;
             // Not exactly mu: a weaker fibre stretches its tendon less and works at another
             // point of its force-length curve, and passive forces are not scaled (eq 7).
-            assert!((ratio / mu - 1.0).abs() < 0.05, "mu {mu} dir {dir:?}: ratio {ratio}");
+            assert!(
+                (ratio / mu - 1.0).abs() < 0.05,
+                "mu {mu} dir {dir:?}: ratio {ratio}"
+            );
         }
     }
 }
@@ -36,7 +45,15 @@ fn resistance(p: SubjectParams, speed: f64) -> f64 {
     let mut arm = VirtualArm::new(m, p, 1).unwrap();
     let q0 = [0.6, 120f64.to_radians()];
     let hand = arm.model.skeleton.hand(q0);
-    arm.initialize(0.0, Target { pos: hand, ..Default::default() }, [0.0; 2], 0.0);
+    arm.initialize(
+        0.0,
+        Target {
+            pos: hand,
+            ..Default::default()
+        },
+        [0.0; 2],
+        0.0,
+    );
     arm.relax();
     let h = 1e-3;
     // Let the muscles relax first.
@@ -68,19 +85,33 @@ fn spasticity_resists_fast_more_than_slow_passive_elbow_extension() {
     assert!((uf - us).abs() < 0.05, "unimpaired {us} vs {uf}");
     // Spastic: velocity-dependent resistance (eq 8 above its velocity threshold).
     assert!(sf > uf + 0.3, "spastic fast {sf} vs unimpaired fast {uf}");
-    assert!(sf - ss > 10.0 * (uf - us).abs().max(0.01), "spastic slow {ss} fast {sf}");
+    assert!(
+        sf - ss > 10.0 * (uf - us).abs().max(0.01),
+        "spastic slow {ss} fast {sf}"
+    );
 }
 
 #[test]
 fn synergies_recruit_per_eq9() {
-    let e = Ellipse::paper([DEFAULT_SHOULDER[0], DEFAULT_SHOULDER[1] + ELLIPSE_CENTRE_FROM_SHOULDER]);
+    let e = Ellipse::paper([
+        DEFAULT_SHOULDER[0],
+        DEFAULT_SHOULDER[1] + ELLIPSE_CENTRE_FROM_SHOULDER,
+    ]);
     for s in [Subject::FlexionSynergy, Subject::ExtensionSynergy] {
         let mut p = s.params();
         p.error.noise_coefficient = 0.0;
-        let syn: Synergy = if s == Subject::FlexionSynergy { p.impairment.flexion_synergy } else { p.impairment.extension_synergy };
+        let syn: Synergy = if s == Subject::FlexionSynergy {
+            p.impairment.flexion_synergy
+        } else {
+            p.impairment.extension_synergy
+        };
         let m = model();
         let g = m.groups.clone();
-        let (driver, recruited) = if s == Subject::FlexionSynergy { (g.biceps, g.flexion_synergy) } else { (g.triceps, g.extension_synergy) };
+        let (driver, recruited) = if s == Subject::FlexionSynergy {
+            (g.biceps, g.flexion_synergy)
+        } else {
+            (g.triceps, g.extension_synergy)
+        };
         let mut arm = VirtualArm::new(m, p, 1).unwrap();
         let mut checked = 0;
         let mut boosted = 0.0f64;
@@ -90,15 +121,29 @@ fn synergies_recruit_per_eq9() {
             // Eq 9 with midpoint (phi_min + phi_max)/2: rises to 1/2 at the midpoint.
             let span = syn.phi_max - syn.phi_min;
             let mid = 0.5 * (syn.phi_min + syn.phi_max);
-            let shape = if phi < syn.phi_min || phi >= syn.phi_max { 0.0 } else if phi < mid { (phi - syn.phi_min) / span } else { (syn.phi_max - phi) / span };
+            let shape = if phi < syn.phi_min || phi >= syn.phi_max {
+                0.0
+            } else if phi < mid {
+                (phi - syn.phi_min) / span
+            } else {
+                (syn.phi_max - phi) / span
+            };
             for &i in &recruited {
                 let want = (so[i] + syn.zeta * am * shape).min(1.0);
-                assert!((a.commanded_activations()[i] - want).abs() < 1e-12, "{}", a.model.names[i]);
+                assert!(
+                    (a.commanded_activations()[i] - want).abs() < 1e-12,
+                    "{}",
+                    a.model.names[i]
+                );
                 boosted = boosted.max(want - so[i]);
             }
             checked += 1;
         });
-        assert!(checked > 1000 && boosted > 0.005, "{}: recruitment {boosted}", s.name());
+        assert!(
+            checked > 1000 && boosted > 0.005,
+            "{}: recruitment {boosted}",
+            s.name()
+        );
         assert_eq!(syn.shape(0.5 * (syn.phi_min + syn.phi_max)), 0.5);
     }
 }
@@ -106,7 +151,10 @@ fn synergies_recruit_per_eq9() {
 /// Mean of (|x_target - cx| - |x_hand - cx|) over the strokes moving inward (vy < 0) and
 /// outward (vy > 0): > 0 = the hand runs closer to the long axis than the path, a flattening.
 fn flattening(s: Subject) -> (f64, f64) {
-    let c = [DEFAULT_SHOULDER[0], DEFAULT_SHOULDER[1] + ELLIPSE_CENTRE_FROM_SHOULDER];
+    let c = [
+        DEFAULT_SHOULDER[0],
+        DEFAULT_SHOULDER[1] + ELLIPSE_CENTRE_FROM_SHOULDER,
+    ];
     let e = Ellipse::paper(c);
     let mut p = s.params();
     p.controller.load_mass = 0.0;
@@ -134,8 +182,14 @@ fn flexion_synergy_flattens_the_inward_stroke_and_extension_synergy_the_outward_
     let (fi, fo) = flattening(Subject::FlexionSynergy);
     let (ei, eo) = flattening(Subject::ExtensionSynergy);
     eprintln!("flattening (mm) inward/outward: unimpaired {:.2}/{:.2} flexion {:.2}/{:.2} extension {:.2}/{:.2}", ui * 1e3, uo * 1e3, fi * 1e3, fo * 1e3, ei * 1e3, eo * 1e3);
-    assert!(fi > ui + 2e-3 && fi > fo + 2e-3, "flexion synergy: inward {fi} outward {fo} (unimpaired {ui})");
-    assert!(eo > uo + 2e-3 && eo > ei + 2e-3, "extension synergy: inward {ei} outward {eo} (unimpaired {uo})");
+    assert!(
+        fi > ui + 2e-3 && fi > fo + 2e-3,
+        "flexion synergy: inward {fi} outward {fo} (unimpaired {ui})"
+    );
+    assert!(
+        eo > uo + 2e-3 && eo > ei + 2e-3,
+        "extension synergy: inward {ei} outward {eo} (unimpaired {uo})"
+    );
 }
 
 #[test]
@@ -145,13 +199,28 @@ fn fes_drives_the_triceps_and_extends_the_elbow() {
     let mut arm = VirtualArm::new(m, Subject::Unimpaired.params(), 1).unwrap();
     let q = [0.6, 1.8];
     let hand = arm.model.skeleton.hand(q);
-    arm.initialize(0.0, Target { pos: hand, ..Default::default() }, [0.0; 2], 0.0);
+    arm.initialize(
+        0.0,
+        Target {
+            pos: hand,
+            ..Default::default()
+        },
+        [0.0; 2],
+        0.0,
+    );
     arm.relax();
     for _ in 0..300 {
         arm.step_prescribed(q, [0.0; 2], 1e-3);
     }
     let before = arm.muscle_torque()[1];
-    arm.set_inputs(Target { pos: hand, ..Default::default() }, [0.0; 2], 0.4);
+    arm.set_inputs(
+        Target {
+            pos: hand,
+            ..Default::default()
+        },
+        [0.0; 2],
+        0.4,
+    );
     for _ in 0..300 {
         arm.step_prescribed(q, [0.0; 2], 1e-3);
     }
@@ -159,5 +228,8 @@ fn fes_drives_the_triceps_and_extends_the_elbow() {
         assert!(arm.excitations()[i] >= 0.4 && arm.activations()[i] > 0.39);
     }
     let after = arm.muscle_torque()[1];
-    assert!(after < before - 10.0, "elbow torque {before} -> {after} N m (extension is negative)");
+    assert!(
+        after < before - 10.0,
+        "elbow torque {before} -> {after} N m (extension is negative)"
+    );
 }

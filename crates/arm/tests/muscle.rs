@@ -26,7 +26,11 @@ fn force_velocity_follows_eq5_and_its_slope_is_continuous_at_zero() {
     assert!((force_velocity(1e9).0 - G_MAX).abs() < 1e-6);
     for v in [-9.0, -5.0, -1.0, -0.1, 0.1, 1.0, 5.0] {
         let (f, df) = force_velocity(v);
-        let expect = if v <= 0.0 { (V_MAX + v) / (V_MAX - v / A_FV) } else { (G_MAX * v + C3) / (v + C3) };
+        let expect = if v <= 0.0 {
+            (V_MAX + v) / (V_MAX - v / A_FV)
+        } else {
+            (G_MAX * v + C3) / (v + C3)
+        };
         assert!((f - expect).abs() < 1e-15, "v {v}");
         assert!((df - fd(|v| force_velocity(v).0, v)).abs() < 1e-7, "v {v}");
     }
@@ -46,7 +50,12 @@ fn one(name: &str) -> MuscleConsts {
 
 #[test]
 fn elastic_elements_meet_the_papers_calibration_points() {
-    for name in ["deltoid_scapular", "triceps_long", "biceps_long", "teres_major"] {
+    for name in [
+        "deltoid_scapular",
+        "triceps_long",
+        "biceps_long",
+        "teres_major",
+    ] {
         let c = one(name);
         // SE: Fmax at 4 % strain (plus the small linear k1 term).
         let e = 0.04 * c.see_slack;
@@ -59,7 +68,10 @@ fn elastic_elements_meet_the_papers_calibration_points() {
         if c.pee_slack < 1.0 + W - PEE_SPAN_MIN {
             let x = 1.0 + W;
             let (f, _) = pee_force(&c, x);
-            assert!((f - (1.0 + c.pee_k1 * (x - c.pee_slack))).abs() < 1e-12, "{name}");
+            assert!(
+                (f - (1.0 + c.pee_k1 * (x - c.pee_slack))).abs() < 1e-12,
+                "{name}"
+            );
         }
         let (_, dp) = pee_force(&c, c.pee_slack + 0.1);
         assert!((dp - fd(|x| pee_force(&c, x).0, c.pee_slack + 0.1)).abs() < 1e-6);
@@ -84,7 +96,12 @@ fn isometric_force_is_fmax_at_optimal_length_and_full_activation() {
         let s = equilibrium_fibre_length(&c, 1.0, 1.0, l, 0.0);
         assert!((s.x - 1.0).abs() < 1e-9, "{name}: {}", s.x);
         // Tendon force = active Fmax + the parallel element's small k1 term (10 N/m).
-        assert!((s.force_n - c.fmax * target).abs() < 1e-6 * c.fmax, "{name}: {} vs {}", s.force_n, c.fmax * target);
+        assert!(
+            (s.force_n - c.fmax * target).abs() < 1e-6 * c.fmax,
+            "{name}: {} vs {}",
+            s.force_n,
+            c.fmax * target
+        );
         assert!((s.force_n - c.fmax * cosp).abs() < 2e-3 * c.fmax);
     }
 }
@@ -103,7 +120,11 @@ fn series_and_parallel_forces_balance_at_equilibrium() {
                 let (proj, cosp, ..) = fibre_geometry(c, s.x);
                 let fibre = (a * f1 * f2 + f3 + BETA * v) * cosp * c.fmax;
                 let tendon = see_force(c, l - proj - c.see_slack).0 * c.fmax;
-                assert!((fibre - tendon).abs() < 1e-7 * c.fmax, "{} a {a} v {v}: {fibre} vs {tendon}", m.names[k]);
+                assert!(
+                    (fibre - tendon).abs() < 1e-7 * c.fmax,
+                    "{} a {a} v {v}: {fibre} vs {tendon}",
+                    m.names[k]
+                );
                 assert!((s.force_n - tendon).abs() < 1e-9 * c.fmax);
             }
         }
@@ -140,13 +161,21 @@ fn implicit_contraction_dynamics_at_1ms_matches_a_50_times_smaller_step_with_no_
             for (i, (t, f)) in coarse.iter().enumerate() {
                 let (tf, ff) = fine[(i + 1) * 50 - 1];
                 assert!((tf - t).abs() < 1e-9);
-                assert!(f.is_finite() && *f < 2.0 * c.fmax, "{} a {a}: diverged", m.names[k]);
+                assert!(
+                    f.is_finite() && *f < 2.0 * c.fmax,
+                    "{} a {a}: diverged",
+                    m.names[k]
+                );
                 se += (f - ff).powi(2);
                 sf += ff * ff;
             }
             let rms_err = (se / coarse.len() as f64).sqrt();
             let rms = (sf / coarse.len() as f64).sqrt();
-            assert!(rms_err < 0.02 * rms + 0.05, "{} a {a}: rms error {rms_err} N of {rms} N", m.names[k]);
+            assert!(
+                rms_err < 0.02 * rms + 0.05,
+                "{} a {a}: rms error {rms_err} N of {rms} N",
+                m.names[k]
+            );
         }
     }
 }
@@ -166,7 +195,10 @@ fn activation_step_is_exact_for_held_excitation() {
             let k4 = f(a + h * k3);
             a += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
         }
-        assert!((activation_step(&c, a0, u, 0.01) - a).abs() < 1e-12, "a0 {a0} u {u}");
+        assert!(
+            (activation_step(&c, a0, u, 0.01) - a).abs() < 1e-12,
+            "a0 {a0} u {u}"
+        );
     }
 }
 
@@ -176,7 +208,10 @@ fn inverting_activation_dynamics_reaches_the_wanted_activation() {
     for (a0, want) in [(0.02, 0.2), (0.3, 0.27), (0.1, 0.1), (0.0, 0.01)] {
         let u = invert_activation(&c, a0, want, 0.008);
         assert!((0.0..=1.0).contains(&u));
-        assert!((activation_step(&c, a0, u, 0.008) - want).abs() < 1e-10, "a0 {a0} want {want} u {u}");
+        assert!(
+            (activation_step(&c, a0, u, 0.008) - want).abs() < 1e-10,
+            "a0 {a0} want {want} u {u}"
+        );
     }
     // Out of reach: clipped at 1 and 0.
     assert_eq!(invert_activation(&c, 0.0, 0.9, 0.005), 1.0);
@@ -192,7 +227,11 @@ fn moment_arms_are_minus_the_length_gradient() {
                 let r = p.moment_arms([q0, q1]);
                 let d0 = fd(|x| p.length([x, q1]), q0);
                 let d1 = fd(|x| p.length([q0, x]), q1);
-                assert!((r[0] + d0).abs() < 1e-9 && (r[1] + d1).abs() < 1e-9, "{}", m.names[k]);
+                assert!(
+                    (r[0] + d0).abs() < 1e-9 && (r[1] + d1).abs() < 1e-9,
+                    "{}",
+                    m.names[k]
+                );
             }
         }
     }

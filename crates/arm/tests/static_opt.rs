@@ -39,11 +39,20 @@ fn clarabel(cols: &[[f64; 2]], b: [f64; 2], lb: &[f64], ub: &[f64], w: Option<f6
     let am = CscMatrix::from(&a);
     let q = vec![0.0; nv];
     let cones = [ZeroConeT(2), NonnegativeConeT(2 * n)];
-    let settings = DefaultSettings { verbose: false, tol_gap_abs: 1e-10, tol_gap_rel: 1e-10, tol_feas: 1e-10, ..Default::default() };
+    let settings = DefaultSettings {
+        verbose: false,
+        tol_gap_abs: 1e-10,
+        tol_gap_rel: 1e-10,
+        tol_feas: 1e-10,
+        ..Default::default()
+    };
     let mut s = DefaultSolver::new(&pm, &q, &am, &rhs, &cones, settings).unwrap();
     s.solve();
     assert!(
-        matches!(s.solution.status, clarabel::solver::SolverStatus::Solved | clarabel::solver::SolverStatus::AlmostSolved),
+        matches!(
+            s.solution.status,
+            clarabel::solver::SolverStatus::Solved | clarabel::solver::SolverStatus::AlmostSolved
+        ),
         "clarabel: {:?}",
         s.solution.status
     );
@@ -76,10 +85,20 @@ fn feasible_torques_match_clarabel_and_are_reproduced_to_1e6() {
     for trial in 0..300 {
         let n = 6 + trial % 11;
         let cols = random_cols(&mut rng, n);
-        let lb: Vec<f64> = (0..n).map(|_| if rng.uniform() < 0.5 { 0.0 } else { 0.05 * rng.uniform() }).collect();
+        let lb: Vec<f64> = (0..n)
+            .map(|_| {
+                if rng.uniform() < 0.5 {
+                    0.0
+                } else {
+                    0.05 * rng.uniform()
+                }
+            })
+            .collect();
         let ub = vec![1.0; n];
         // A torque made by a random admissible activation is feasible.
-        let truth: Vec<f64> = (0..n).map(|i| lb[i] + (ub[i] - lb[i]) * rng.uniform().powi(3)).collect();
+        let truth: Vec<f64> = (0..n)
+            .map(|i| lb[i] + (ub[i] - lb[i]) * rng.uniform().powi(3))
+            .collect();
         let b = [0, 1].map(|j| cols.iter().zip(&truth).map(|(c, a)| c[j] * a).sum::<f64>());
         let mut a = vec![0.0; n];
         if trial % 2 == 0 {
@@ -92,12 +111,30 @@ fn feasible_torques_match_clarabel_and_are_reproduced_to_1e6() {
         }
         let made = [0, 1].map(|j| cols.iter().zip(&a).map(|(c, a)| c[j] * a).sum::<f64>());
         let scale = b[0].abs().max(b[1].abs());
-        assert!((made[0] - b[0]).abs().max((made[1] - b[1]).abs()) <= 1e-6 * scale, "trial {trial}: {made:?} vs {b:?}");
+        assert!(
+            (made[0] - b[0]).abs().max((made[1] - b[1]).abs()) <= 1e-6 * scale,
+            "trial {trial}: {made:?} vs {b:?}"
+        );
         let reference = clarabel(&cols, b, &lb, &ub, None);
-        let rmade = [0, 1].map(|j| cols.iter().zip(&reference).map(|(c, a)| c[j] * a).sum::<f64>());
-        assert!(objective(&a) <= objective(&reference) * (1.0 + 1e-6) + 1e-12, "trial {trial}: not optimal {} vs {} made {rmade:?} b {b:?}\n{a:?}\n{reference:?}", objective(&a), objective(&reference));
+        let rmade = [0, 1].map(|j| {
+            cols.iter()
+                .zip(&reference)
+                .map(|(c, a)| c[j] * a)
+                .sum::<f64>()
+        });
+        assert!(
+            objective(&a) <= objective(&reference) * (1.0 + 1e-6) + 1e-12,
+            "trial {trial}: not optimal {} vs {} made {rmade:?} b {b:?}\n{a:?}\n{reference:?}",
+            objective(&a),
+            objective(&reference)
+        );
         for i in 0..n {
-            assert!((a[i] - reference[i]).abs() < 1e-5, "trial {trial} muscle {i}: {} vs {}", a[i], reference[i]);
+            assert!(
+                (a[i] - reference[i]).abs() < 1e-5,
+                "trial {trial} muscle {i}: {} vs {}",
+                a[i],
+                reference[i]
+            );
         }
     }
 }
@@ -113,7 +150,10 @@ fn infeasible_torques_give_the_weighted_least_squares_solution_and_the_shortfall
         let lb = vec![0.0; n];
         let ub = vec![1.0; n];
         let cap: f64 = cols.iter().map(|c| c[0].abs() + c[1].abs()).sum();
-        let b = [cap * (rng.uniform() - 0.5) * 3.0, cap * (rng.uniform() - 0.5) * 3.0];
+        let b = [
+            cap * (rng.uniform() - 0.5) * 3.0,
+            cap * (rng.uniform() - 0.5) * 3.0,
+        ];
         let mut a = vec![0.0; n];
         let r = so.solve(&cols, b, &lb, &ub, &mut a);
         assert!(r.converged);
@@ -124,22 +164,41 @@ fn infeasible_torques_give_the_weighted_least_squares_solution_and_the_shortfall
             objective(x) + w * ((b[0] - made[0]).powi(2) + (b[1] - made[1]).powi(2))
         };
         // Never worse than the interior-point reference (which stops at its own tolerance).
-        assert!(primal(&a) <= primal(&reference) * (1.0 + 1e-9), "trial {trial}: {} vs {}", primal(&a), primal(&reference));
+        assert!(
+            primal(&a) <= primal(&reference) * (1.0 + 1e-9),
+            "trial {trial}: {} vs {}",
+            primal(&a),
+            primal(&reference)
+        );
         for i in 0..n {
             assert!(a[i] >= 0.0 && a[i] <= 1.0);
-            assert!((a[i] - reference[i]).abs() < 1e-3, "trial {trial}: {} vs {}", a[i], reference[i]);
+            assert!(
+                (a[i] - reference[i]).abs() < 1e-3,
+                "trial {trial}: {} vs {}",
+                a[i],
+                reference[i]
+            );
         }
         let made = [0, 1].map(|j| cols.iter().zip(&a).map(|(c, a)| c[j] * a).sum::<f64>());
         assert!((r.shortfall[0] - (b[0] - made[0])).abs() < 1e-9 * cap);
     }
     // With the default (heavy) reserve an out-of-reach torque saturates the agonists and the
     // shortfall is what is missing.
-    let cols = vec![[10.0, 0.0], [20.0, 0.0], [-15.0, 0.0], [0.0, 5.0], [0.0, -5.0]];
+    let cols = vec![
+        [10.0, 0.0],
+        [20.0, 0.0],
+        [-15.0, 0.0],
+        [0.0, 5.0],
+        [0.0, -5.0],
+    ];
     let mut so = StaticOptimizer::default();
     let mut a = vec![0.0; 5];
     let r = so.solve(&cols, [50.0, -2.0], &[0.0; 5], &[1.0; 5], &mut a);
     assert_eq!((a[0], a[1], a[2]), (1.0, 1.0, 0.0));
-    assert!((r.shortfall[0] - 20.0).abs() < 1e-6 && r.shortfall[1].abs() < 1e-6, "{r:?}");
+    assert!(
+        (r.shortfall[0] - 20.0).abs() < 1e-6 && r.shortfall[1].abs() < 1e-6,
+        "{r:?}"
+    );
 }
 
 #[test]
@@ -163,7 +222,11 @@ fn arm_torques_are_met_with_the_real_muscle_columns() {
         let r = so.solve(&cols, b, &vec![0.02; n], &vec![1.0; n], &mut a);
         assert!(r.converged);
         let made = [0, 1].map(|j| cols.iter().zip(&a).map(|(c, a)| c[j] * a).sum::<f64>());
-        assert!((made[0] - b[0]).abs() < 1e-6 * b[0].abs() && (made[1] - b[1]).abs() < 1e-6 * b[1].abs(), "{made:?} {b:?}");
+        assert!(
+            (made[0] - b[0]).abs() < 1e-6 * b[0].abs()
+                && (made[1] - b[1]).abs() < 1e-6 * b[1].abs(),
+            "{made:?} {b:?}"
+        );
         let reference = clarabel(&cols, b, &vec![0.02; n], &vec![1.0; n], None);
         assert!(objective(&a) <= objective(&reference) * (1.0 + 1e-7));
     }

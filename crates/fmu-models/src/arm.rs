@@ -374,6 +374,7 @@ pub struct ArmFmu {
     params: Vec<f64>,
     inputs: [f64; 9],
     resources_dir: Option<PathBuf>,
+    start_time: f64,
     arm: VirtualArm,
     /// Maps the FMU's muscle order (the shipped model's) onto the loaded model's.
     order: Vec<usize>,
@@ -521,6 +522,7 @@ impl Model for ArmFmu {
             params: REAL_PARAMS.iter().map(|p| p.2).collect(),
             inputs: [0.0; 9],
             resources_dir: ctx.resources_dir.clone(),
+            start_time: 0.0,
             arm: VirtualArm::new(ArmModel::default_model(), Subject::Unimpaired.params(), 1)
                 .map_err(|e| e.to_string())?,
             order: (0..muscle_names().len()).collect(),
@@ -531,7 +533,8 @@ impl Model for ArmFmu {
         Ok(f)
     }
 
-    fn enter_initialization(&mut self, _start_time: f64) -> ModelResult<()> {
+    fn enter_initialization(&mut self, start_time: f64) -> ModelResult<()> {
+        self.start_time = start_time;
         let (arm, order) = self.build()?;
         self.arm = arm;
         self.order = order;
@@ -590,7 +593,7 @@ impl Model for ArmFmu {
             }
             v if v >= VR_MUSCLE0 && ((v - VR_MUSCLE0) / 2) < self.order.len() as u32 => {
                 let k = self.order[((v - VR_MUSCLE0) / 2) as usize];
-                Ok(if (v - VR_MUSCLE0) % 2 == 0 {
+                Ok(if (v - VR_MUSCLE0).is_multiple_of(2) {
                     a.activations()[k]
                 } else {
                     a.forces()[k]

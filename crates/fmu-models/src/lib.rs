@@ -2,5 +2,6 @@
 //! `crates/` by implementing [`fmi_export::Model`]. The cdylibs in `fmus/` only export these
 //! through the C ABI; the co-simulation master can also drive them in-process.
 pub mod arm;
+pub mod controller;
 pub mod pulsr;
 pub mod trajectory;

@@ -3,8 +3,13 @@
 //!
 //! Parameters (all fixed: set before initialisation ends) configure the geometry, masses,
 //! friction, strap, drives, sensors and the controller; `controller_mode` selects the
-//! built-in impedance law in mode fml, tc or at, or `external`, in which the `tau1_cmd` and
-//! `tau2_cmd` inputs drive the motors (that is how a controller FMU is swapped in).
+//! built-in impedance law in mode fml, tc or at (1-3), `external` (4), in which the
+//! `tau1_cmd`, `tau2_cmd` and `fes_cmd` inputs drive the motors and the FES output (that is
+//! how a controller FMU is swapped in; see docs/controller-interface.md), or one of the
+//! other built-in laws admittance (5), aan (assist-as-needed, 6), path (7) and pd (8), each
+//! with its `admittance_*`, `aan_*`, `path_*`/`tunnel_*`, `pd_*` gains. In external mode
+//! the sensor outputs (`encoder_theta*`, `omega*_est`, `force_sensor_*`) after a step are
+//! the sample at its end, which the controller FMU turns into the next step's command.
 //! Exit of initialisation places B on the hand (`hand_*` inputs; with `strap_attached` =
 //! false, on the target) with the strap at rest. Each `fmi2DoStep` is one
 //! [`PulsrSystem::step`]: the hand inputs are the hand at the end of the step (the arm stepped
@@ -14,16 +19,17 @@ use fmi_export::{
     Causality, InstantiateContext, Model, ModelInfo, ModelResult, VarType, Variability, Variable,
 };
 use pulsr_robot::workspace::ELLIPSE_CENTRE;
+use pulsr_controllers::{AanGains, AdmittanceGains, EllipsePath, PathGains, PdGains};
 use pulsr_robot::{
     ActuatorParams, ControlMode, EncoderParams, ForceOutput, ForceSensorParams, Geometry,
-    HandState, ImpedanceGains, ImpedanceMode, PulsrConfig, PulsrSystem, Reference, RobotParams,
-    StepInputs, StrapParams,
+    HandState, ImpedanceGains, ImpedanceMode, LawGains, PulsrConfig, PulsrSystem, Reference,
+    RobotParams, StepInputs, StrapParams,
 };
 use serde::{Deserialize, Serialize};
 use std::sync::OnceLock;
 
 /// Real parameters: (name, unit, start, description); value reference = index.
-const REAL_PARAMS: &[(&str, Option<&str>, f64, &str)] = &[
+pub(crate) const REAL_PARAMS: &[(&str, Option<&str>, f64, &str)] = &[
     (
         "link1_length",
         Some("m"),
@@ -300,12 +306,159 @@ const REAL_PARAMS: &[(&str, Option<&str>, f64, &str)] = &[
         1.0,
         "Scale of the inertias in the controller's robot model (1: exact)",
     ),
+    // the other built-in laws (controller_mode admittance, aan, path, pd); defaults are
+    // the laws' own (pulsr-controllers)
+    (
+        "admittance_mass",
+        Some("kg"),
+        1.5,
+        "Admittance: virtual mass M_v driven by the measured force",
+    ),
+    (
+        "admittance_damping",
+        Some("N.s/m"),
+        30.0,
+        "Admittance: virtual viscous damping B_v",
+    ),
+    (
+        "admittance_kp",
+        Some("1/s2"),
+        400.0,
+        "Admittance: inner position loop gain K_p (acceleration per metre)",
+    ),
+    (
+        "admittance_kd",
+        Some("1/s"),
+        40.0,
+        "Admittance: inner velocity loop gain K_d",
+    ),
+    (
+        "admittance_force_ff",
+        None,
+        1.0,
+        "Admittance: weight of the measured-force feed-forward (0..1; 0 = classical)",
+    ),
+    (
+        "aan_mass",
+        Some("kg"),
+        1.5,
+        "Assist-as-needed: rendered mass M_d",
+    ),
+    (
+        "aan_damping",
+        Some("N.s/m"),
+        30.0,
+        "Assist-as-needed: rendered viscous damping B_d",
+    ),
+    (
+        "aan_forgetting",
+        None,
+        0.9,
+        "Assist-as-needed: forgetting factor f per lap (Emken et al. 2007)",
+    ),
+    (
+        "aan_learning_rate",
+        Some("N/m2"),
+        3000.0,
+        "Assist-as-needed: learning gain g, stiffness per metre of mean error",
+    ),
+    (
+        "aan_max_stiffness",
+        Some("N/m"),
+        1000.0,
+        "Assist-as-needed: largest assistance stiffness",
+    ),
+    (
+        "aan_initial_stiffness",
+        Some("N/m"),
+        0.0,
+        "Assist-as-needed: assistance stiffness of every phase bin at the start",
+    ),
+    (
+        "path_centre_x",
+        Some("m"),
+        0.0,
+        "Path the aan bins and the tunnel follow: ellipse centre x (set as the trajectory's)",
+    ),
+    (
+        "path_centre_y",
+        Some("m"),
+        0.45,
+        "Path ellipse centre y",
+    ),
+    (
+        "path_semi_major",
+        Some("m"),
+        0.11,
+        "Path ellipse semi-major axis",
+    ),
+    (
+        "path_eccentricity",
+        None,
+        0.94,
+        "Path ellipse eccentricity (0..0.999)",
+    ),
+    (
+        "path_orientation",
+        Some("rad"),
+        1.570_796_326_794_896_6,
+        "Path ellipse: angle of the major axis from the table x axis",
+    ),
+    (
+        "tunnel_half_width",
+        Some("m"),
+        0.01,
+        "Path control: half-width w of the force-free channel",
+    ),
+    (
+        "tunnel_stiffness",
+        Some("N/m"),
+        1000.0,
+        "Path control: wall stiffness outside the channel",
+    ),
+    (
+        "tunnel_damping",
+        Some("N.s/m"),
+        20.0,
+        "Path control: wall damping on the outward velocity",
+    ),
+    (
+        "path_mass",
+        Some("kg"),
+        1.5,
+        "Path control: rendered mass of the free load",
+    ),
+    (
+        "path_damping",
+        Some("N.s/m"),
+        5.0,
+        "Path control: rendered viscous damping of the free load",
+    ),
+    (
+        "pd_stiffness",
+        Some("N/m"),
+        3000.0,
+        "PD: task-space stiffness toward the reference",
+    ),
+    (
+        "pd_damping",
+        Some("N.s/m"),
+        100.0,
+        "PD: task-space damping toward the reference velocity",
+    ),
+    (
+        "pd_feedforward",
+        None,
+        1.0,
+        "PD: weight of the reference acceleration feed-forward (0..1)",
+    ),
 ];
 
 /// Value references of the variables that are not Real parameters.
 pub mod vr {
     pub const FORCE_NOISE_SEED: u32 = 100;
     pub const CONTROLLER_MODE: u32 = 101;
+    pub const AAN_BINS: u32 = 102;
     pub const STRAP_ATTACHED: u32 = 150;
     /// First Real input; the inputs follow in [`super::INPUTS`] order.
     pub const INPUT0: u32 = 200;
@@ -317,8 +470,18 @@ pub mod vr {
     pub const FLAG0: u32 = 500;
 }
 
-/// Items of the `ControllerMode` enumeration (FMI value = index + 1).
-pub const CONTROLLER_MODES: &[&str] = &["fml", "tc", "at", "external"];
+/// Items of the `ControllerMode` enumeration (FMI value = index + 1): the impedance law's
+/// modes fml, tc, at (1-3), external torque inputs (4), then the other built-in laws.
+pub const CONTROLLER_MODES: &[&str] = &[
+    "fml",
+    "tc",
+    "at",
+    "external",
+    "admittance",
+    "aan",
+    "path",
+    "pd",
+];
 
 /// Real inputs: (name, unit, start, description).
 const INPUTS: &[(&str, Option<&str>, f64, &str)] = &[
@@ -368,6 +531,12 @@ const INPUTS: &[(&str, Option<&str>, f64, &str)] = &[
         Some("N.m"),
         0.0,
         "Motor 2 torque command at the joint (external mode)",
+    ),
+    (
+        "fes_cmd",
+        None,
+        0.0,
+        "FES level command on the triceps, 0..1 (external mode; passed to the fes output)",
     ),
 ];
 
@@ -500,8 +669,16 @@ fn table() -> Vec<Variable> {
             items: CONTROLLER_MODES,
             start: Some(1),
         },
-        description: "Built-in impedance controller mode (fml, tc, at) or external torque inputs"
+        description: "Controller: impedance law in mode fml, tc or at; external (tau1_cmd, tau2_cmd, fes_cmd inputs from a controller FMU); or the built-in admittance, aan (assist-as-needed), path (tunnel) or pd law"
             .into(),
+    });
+    v.push(Variable {
+        name: "aan_bins".into(),
+        value_reference: vr::AAN_BINS,
+        causality: Causality::Parameter,
+        variability: Variability::Fixed,
+        ty: VarType::Integer { start: Some(100) },
+        description: "Assist-as-needed: number of phase bins of the path".into(),
     });
     v.push(Variable {
         name: "strap_attached".into(),
@@ -571,9 +748,15 @@ pub struct PulsrFmu {
     params: Vec<f64>,
     seed: i32,
     mode: i32,
+    #[serde(default = "default_aan_bins")]
+    aan_bins: i32,
     strap_attached: bool,
     inputs: Vec<f64>,
     system: Option<PulsrSystem>,
+}
+
+fn default_aan_bins() -> i32 {
+    100
 }
 
 fn param_index(name: &str) -> usize {
@@ -584,6 +767,24 @@ fn param_index(name: &str) -> usize {
 }
 
 impl PulsrFmu {
+    /// Sets the Real parameter `name` (for the controller FMUs, which share these names).
+    pub(crate) fn set_param(&mut self, name: &str, value: f64) -> Result<(), String> {
+        let k = param_index(name);
+        match self.params.get_mut(k) {
+            Some(p) => {
+                *p = value;
+                Ok(())
+            }
+            None => Err(format!("pulsr has no Real parameter {name}")),
+        }
+    }
+
+    /// Sets `controller_mode` (FMI value, 1-based) and `aan_bins`.
+    pub(crate) fn set_mode(&mut self, mode: i32, aan_bins: i32) {
+        self.mode = mode;
+        self.aan_bins = aan_bins;
+    }
+
     fn p(&self, name: &str) -> f64 {
         self.params
             .get(param_index(name))
@@ -641,11 +842,51 @@ impl PulsrFmu {
             2 => ControlMode::Impedance(ImpedanceMode::Tc),
             3 => ControlMode::Impedance(ImpedanceMode::At),
             4 => ControlMode::External,
-            m => {
-                return Err(format!(
-                    "controller_mode = {m}: expected 1 (fml), 2 (tc), 3 (at) or 4 (external)"
-                ))
-            }
+            5 => ControlMode::Admittance,
+            6 => ControlMode::AssistAsNeeded,
+            7 => ControlMode::Path,
+            8 => ControlMode::Pd,
+            m => return Err(mode_error(m)),
+        };
+        let path = EllipsePath {
+            centre: [p("path_centre_x"), p("path_centre_y")],
+            semi_major: p("path_semi_major"),
+            eccentricity: p("path_eccentricity"),
+            orientation: p("path_orientation"),
+        };
+        let bins = usize::try_from(self.aan_bins)
+            .map_err(|_| format!("aan_bins = {}: expected 1..100000", self.aan_bins))?;
+        let laws = LawGains {
+            admittance: AdmittanceGains {
+                mass: p("admittance_mass"),
+                damping: p("admittance_damping"),
+                kp: p("admittance_kp"),
+                kd: p("admittance_kd"),
+                force_feedforward: p("admittance_force_ff"),
+            },
+            aan: AanGains {
+                mass: p("aan_mass"),
+                damping: p("aan_damping"),
+                forgetting: p("aan_forgetting"),
+                learning_rate: p("aan_learning_rate"),
+                max_stiffness: p("aan_max_stiffness"),
+                initial_stiffness: p("aan_initial_stiffness"),
+                bins,
+                path,
+            },
+            path: PathGains {
+                path,
+                half_width: p("tunnel_half_width"),
+                wall_stiffness: p("tunnel_stiffness"),
+                wall_damping: p("tunnel_damping"),
+                mass: p("path_mass"),
+                damping: p("path_damping"),
+            },
+            pd: PdGains {
+                stiffness: p("pd_stiffness"),
+                damping: p("pd_damping"),
+                feedforward: p("pd_feedforward"),
+            },
         };
         let gains = ImpedanceGains {
             mass: p("impedance_mass"),
@@ -667,6 +908,7 @@ impl PulsrFmu {
             controller_model: Some(model),
             control,
             gains,
+            laws,
             compensate_velocity_lag: true,
             strap: StrapParams {
                 stiffness: p("strap_stiffness"),
@@ -714,6 +956,7 @@ impl PulsrFmu {
                 acc: [i(8), i(9)],
             },
             tau_external: [i(10), i(11)],
+            fes_external: i(12),
             push: [0.0; 2],
         }
     }
@@ -724,12 +967,21 @@ impl PulsrFmu {
     }
 }
 
+fn mode_error(m: i32) -> String {
+    let items: Vec<String> = CONTROLLER_MODES
+        .iter()
+        .enumerate()
+        .map(|(i, n)| format!("{} ({n})", i + 1))
+        .collect();
+    format!("controller_mode = {m}: expected one of {}", items.join(", "))
+}
+
 impl Model for PulsrFmu {
     fn info() -> ModelInfo {
         ModelInfo {
             model_identifier: "pulsr",
             model_name: "pulsr",
-            description: "PULSR parallelogram rehabilitation robot with its impedance controller (FML, TC, AT) or external torque inputs, drives, encoders, force sensor and the strap to the hand",
+            description: "PULSR parallelogram rehabilitation robot with its built-in controller (impedance FML/TC/AT, admittance, assist-as-needed, path, PD) or external torque inputs, drives, encoders, force sensor and the strap to the hand",
             default_step: 0.001,
             default_stop: 10.0,
         }
@@ -745,6 +997,7 @@ impl Model for PulsrFmu {
             params: REAL_PARAMS.iter().map(|p| p.2).collect(),
             seed: 1,
             mode: 1,
+            aan_bins: default_aan_bins(),
             strap_attached: true,
             inputs: INPUTS.iter().map(|p| p.2).collect(),
             system: None,
@@ -836,6 +1089,7 @@ impl Model for PulsrFmu {
         match vref {
             vr::FORCE_NOISE_SEED => Ok(self.seed),
             vr::CONTROLLER_MODE => Ok(self.mode),
+            vr::AAN_BINS => Ok(self.aan_bins),
             vr::ENCODER1_COUNT | vr::ENCODER2_COUNT => {
                 let Some(s) = &self.system else { return Ok(0) };
                 let c = s.outputs().encoder_count[(vref - vr::ENCODER1_COUNT) as usize];
@@ -854,11 +1108,16 @@ impl Model for PulsrFmu {
             }
             vr::CONTROLLER_MODE => {
                 if !(1..=CONTROLLER_MODES.len() as i32).contains(&value) {
-                    return Err(format!(
-                        "controller_mode = {value}: expected 1 (fml), 2 (tc), 3 (at) or 4 (external)"
-                    ));
+                    return Err(mode_error(value));
                 }
                 self.mode = value;
+                Ok(())
+            }
+            vr::AAN_BINS => {
+                if !(1..=100_000).contains(&value) {
+                    return Err(format!("aan_bins = {value}: expected 1..100000"));
+                }
+                self.aan_bins = value;
                 Ok(())
             }
             _ => Err(format!(
@@ -932,6 +1191,13 @@ mod tests {
         assert_eq!(cfg.robot.lumped(), RobotParams::paper().lumped());
         assert_eq!(cfg.control, ControlMode::Impedance(ImpedanceMode::Fml));
         assert_eq!(cfg.gains, ImpedanceGains::paper());
+        assert_eq!(cfg.laws, LawGains::default());
+        // the path parameters default to the trajectory FMU's ellipse
+        let t = pulsr_trajectory::EllipseSpec::default();
+        assert_eq!(cfg.laws.path.path.centre, t.centre);
+        assert_eq!(cfg.laws.path.path.semi_major, t.semi_major);
+        assert_eq!(cfg.laws.path.path.eccentricity, t.eccentricity);
+        assert_eq!(cfg.laws.path.path.orientation, t.orientation);
         assert!(REAL_OUTPUTS.len() == 24 && by_name("fes") == vr::OUTPUT0 + 23);
     }
 
@@ -969,9 +1235,9 @@ mod tests {
         assert!(!m.get_boolean(by_name("saturated2")).unwrap());
         assert!(m.get_real(by_name("omega1")).unwrap() > 0.0);
         assert!(m
-            .set_integer(vr::CONTROLLER_MODE, 7)
+            .set_integer(vr::CONTROLLER_MODE, 9)
             .unwrap_err()
-            .contains("controller_mode"));
+            .contains("controller_mode = 9: expected one of 1 (fml)"));
     }
 
     #[test]

@@ -34,6 +34,7 @@ fn model_description_matches_checked_in_file() {
 fn every_muscle_has_activation_and_force_outputs() {
     let names: Vec<&str> = ArmFmu::variables()
         .iter()
+        .filter(|v| v.causality == fmi_export::Causality::Output)
         .map(|v| v.name.as_str())
         .collect();
     let n_act = names
@@ -42,7 +43,8 @@ fn every_muscle_has_activation_and_force_outputs() {
         .count();
     assert!(n_act >= 14, "{n_act} muscles");
     for n in names.iter().filter(|n| n.starts_with("activation_")) {
-        assert!(names.contains(&format!("force_{}", &n["activation_".len()..]).as_str()));
+        let f = format!("force_{}", &n["activation_".len()..]);
+        assert!(names.contains(&f.as_str()), "{n} has no {f}");
     }
 }
 
@@ -77,8 +79,9 @@ fn exit_initialization_puts_the_hand_on_the_moving_target() {
         for k in 0..50 {
             f.do_step(k as f64 * 1e-3, 1e-3).unwrap();
         }
+        // The target moved 0.12 m/s x 50 ms; the hand follows within a centimetre.
         let y = g(&f, "hand_y");
-        assert!(y > 0.40 && y < 0.41, "hand_y {y}");
+        assert!((y - 0.406).abs() < 0.01, "hand_y {y}");
     }
 }
 

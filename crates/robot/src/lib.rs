@@ -20,6 +20,6 @@ pub use pulsr_controllers::{Geometry, ImpedanceGains, ImpedanceMode, KinematicsE
 pub use sensors::{EncoderParams, ForceSensorParams, VelocityEstimator};
 pub use strap::{HandState, StrapParams};
 pub use system::{
-    BuiltinController, ControlMode, EnergyLedger, ForceOutput, PulsrConfig, PulsrOutputs,
+    BuiltinController, ControlMode, EnergyLedger, ForceOutput, LawGains, PulsrConfig, PulsrOutputs,
     PulsrSystem, StepInputs,
 };
