@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="arm" guid="{664ae0a3-7e6e-818c-acac-52fd6fb97dc1}" description="Virtual human: planar shoulder+elbow arm with 16 DAS3 muscles, the paper&apos;s neural controller and seven subjects" generationTool="pulsr fmi-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="arm" guid="{154f0417-7601-89f7-b523-c8e98696d6a4}" description="Virtual human: planar shoulder+elbow arm with 16 DAS3 muscles, the paper&apos;s neural controller and seven subjects" generationTool="pulsr fmi-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="arm" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="N">
@@ -63,7 +63,7 @@
       <String start=""/>
     </ScalarVariable>
     <ScalarVariable name="shoulder_x" valueReference="10" description="Shoulder position x in the table frame (ellipse centre 0.40 m in front of it by default)" causality="parameter" variability="fixed">
-      <Real unit="m" start="0.0"/>
+      <Real unit="m" start="-0.35"/>
     </ScalarVariable>
     <ScalarVariable name="shoulder_y" valueReference="11" description="Shoulder position y in the table frame" causality="parameter" variability="fixed">
       <Real unit="m" start="0.05"/>

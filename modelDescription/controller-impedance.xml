@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="controller-impedance" guid="{0c73247b-761b-8754-87c5-aed4df094328}" description="The paper&apos;s impedance controller (eq. 14) in mode FML, TC or AT, behind the PULSR controller interface" generationTool="pulsr fmi-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="controller-impedance" guid="{43550306-58e2-8ad1-a989-33ed89d32d9f}" description="The paper&apos;s impedance controller (eq. 14) in mode FML, TC or AT, behind the PULSR controller interface" generationTool="pulsr fmi-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="controller_impedance" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1/m">
@@ -157,8 +157,8 @@
     <ScalarVariable name="tc_ref_damping" valueReference="30" description="TC damping toward the reference velocity B_K" causality="parameter" variability="fixed">
       <Real unit="N.s/m" start="30.0"/>
     </ScalarVariable>
-    <ScalarVariable name="tc_feedforward" valueReference="31" description="TC feed-forward weight of the reference&apos;s mass and damping load (0..1)" causality="parameter" variability="fixed">
-      <Real start="1.0"/>
+    <ScalarVariable name="tc_feedforward" valueReference="31" description="TC feed-forward weight of the reference&apos;s mass and damping load (0..1; 0: TC renders the FML load plus the spring-damper toward the reference)" causality="parameter" variability="fixed">
+      <Real start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="fes_gain" valueReference="32" description="AT: FES level per metre of outward tracking error" causality="parameter" variability="fixed">
       <Real unit="1/m" start="50.0"/>
@@ -179,10 +179,10 @@
       <Enumeration declaredType="ImpedanceMode" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="encoder_theta1" valueReference="200" description="Encoder 1 angle (quantised theta1, from table +x, counter-clockwise)" causality="input" variability="continuous">
-      <Real unit="rad" start="0.0"/>
+      <Real unit="rad" start="0.8225382067368936"/>
     </ScalarVariable>
     <ScalarVariable name="encoder_theta2" valueReference="201" description="Encoder 2 angle (quantised theta2)" causality="input" variability="continuous">
-      <Real unit="rad" start="0.0"/>
+      <Real unit="rad" start="2.7479419375587035"/>
     </ScalarVariable>
     <ScalarVariable name="omega1_est" valueReference="202" description="Joint 1 velocity estimated from the encoder counts" causality="input" variability="continuous">
       <Real unit="rad/s" start="0.0"/>
@@ -200,10 +200,10 @@
       <Real unit="N" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="target_x" valueReference="207" description="Reference position x, table frame" causality="input" variability="continuous">
-      <Real unit="m" start="0.0"/>
+      <Real unit="m" start="-0.35"/>
     </ScalarVariable>
     <ScalarVariable name="target_y" valueReference="208" description="Reference position y, table frame" causality="input" variability="continuous">
-      <Real unit="m" start="0.0"/>
+      <Real unit="m" start="0.45"/>
     </ScalarVariable>
     <ScalarVariable name="target_vx" valueReference="209" description="Reference velocity x" causality="input" variability="continuous">
       <Real unit="m/s" start="0.0"/>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="controller-path" guid="{0fa7d9ce-6f23-8efb-8f8e-1fce3d6a0746}" description="Path (tunnel) control (Duschau-Wicke et al. 2010): no force inside a channel around the path, walls outside, timing free" generationTool="pulsr fmi-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="controller-path" guid="{7f1c5b13-507b-8635-9d5a-a4b4ef3c6efb}" description="Path (tunnel) control (Duschau-Wicke et al. 2010): no force inside a channel around the path, walls outside, timing free" generationTool="pulsr fmi-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="controller_path" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="N">
@@ -134,7 +134,7 @@
       <Real unit="s" start="0.0055"/>
     </ScalarVariable>
     <ScalarVariable name="path_centre_x" valueReference="27" description="Path the aan bins and the tunnel follow: ellipse centre x (set as the trajectory&apos;s)" causality="parameter" variability="fixed">
-      <Real unit="m" start="0.0"/>
+      <Real unit="m" start="-0.35"/>
     </ScalarVariable>
     <ScalarVariable name="path_centre_y" valueReference="28" description="Path ellipse centre y" causality="parameter" variability="fixed">
       <Real unit="m" start="0.45"/>
@@ -164,10 +164,10 @@
       <Real unit="N.s/m" start="5.0"/>
     </ScalarVariable>
     <ScalarVariable name="encoder_theta1" valueReference="200" description="Encoder 1 angle (quantised theta1, from table +x, counter-clockwise)" causality="input" variability="continuous">
-      <Real unit="rad" start="0.0"/>
+      <Real unit="rad" start="0.8225382067368936"/>
     </ScalarVariable>
     <ScalarVariable name="encoder_theta2" valueReference="201" description="Encoder 2 angle (quantised theta2)" causality="input" variability="continuous">
-      <Real unit="rad" start="0.0"/>
+      <Real unit="rad" start="2.7479419375587035"/>
     </ScalarVariable>
     <ScalarVariable name="omega1_est" valueReference="202" description="Joint 1 velocity estimated from the encoder counts" causality="input" variability="continuous">
       <Real unit="rad/s" start="0.0"/>
@@ -185,10 +185,10 @@
       <Real unit="N" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="target_x" valueReference="207" description="Reference position x, table frame" causality="input" variability="continuous">
-      <Real unit="m" start="0.0"/>
+      <Real unit="m" start="-0.35"/>
     </ScalarVariable>
     <ScalarVariable name="target_y" valueReference="208" description="Reference position y, table frame" causality="input" variability="continuous">
-      <Real unit="m" start="0.0"/>
+      <Real unit="m" start="0.45"/>
     </ScalarVariable>
     <ScalarVariable name="target_vx" valueReference="209" description="Reference velocity x" causality="input" variability="continuous">
       <Real unit="m/s" start="0.0"/>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="controller-pd" guid="{e59f8824-c99f-865f-b2f5-146824caf1b5}" description="PD position control (passive guidance) onto the reference with model feed-forward" generationTool="pulsr fmi-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="controller-pd" guid="{b35ea858-8551-8194-94f8-58244886c2a9}" description="PD position control (passive guidance) onto the reference with model feed-forward" generationTool="pulsr fmi-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="controller_pd" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="N">
@@ -143,10 +143,10 @@
       <Real start="1.0"/>
     </ScalarVariable>
     <ScalarVariable name="encoder_theta1" valueReference="200" description="Encoder 1 angle (quantised theta1, from table +x, counter-clockwise)" causality="input" variability="continuous">
-      <Real unit="rad" start="0.0"/>
+      <Real unit="rad" start="0.8225382067368936"/>
     </ScalarVariable>
     <ScalarVariable name="encoder_theta2" valueReference="201" description="Encoder 2 angle (quantised theta2)" causality="input" variability="continuous">
-      <Real unit="rad" start="0.0"/>
+      <Real unit="rad" start="2.7479419375587035"/>
     </ScalarVariable>
     <ScalarVariable name="omega1_est" valueReference="202" description="Joint 1 velocity estimated from the encoder counts" causality="input" variability="continuous">
       <Real unit="rad/s" start="0.0"/>
@@ -164,10 +164,10 @@
       <Real unit="N" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="target_x" valueReference="207" description="Reference position x, table frame" causality="input" variability="continuous">
-      <Real unit="m" start="0.0"/>
+      <Real unit="m" start="-0.35"/>
     </ScalarVariable>
     <ScalarVariable name="target_y" valueReference="208" description="Reference position y, table frame" causality="input" variability="continuous">
-      <Real unit="m" start="0.0"/>
+      <Real unit="m" start="0.45"/>
     </ScalarVariable>
     <ScalarVariable name="target_vx" valueReference="209" description="Reference velocity x" causality="input" variability="continuous">
       <Real unit="m/s" start="0.0"/>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="pulsr" guid="{1de0e69b-905c-882d-ab4f-48c4564e97a5}" description="PULSR parallelogram rehabilitation robot with its built-in controller (impedance FML/TC/AT, admittance, assist-as-needed, path, PD) or external torque inputs, drives, encoders, force sensor and the strap to the hand" generationTool="pulsr fmi-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="pulsr" guid="{1aa7290a-ce01-89fa-8dad-87a93d431b7f}" description="PULSR parallelogram rehabilitation robot with its built-in controller (impedance FML/TC/AT, admittance, assist-as-needed, path, PD) or external torque inputs, drives, encoders, force sensor and the strap to the hand" generationTool="pulsr fmi-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="pulsr" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1/m">
@@ -201,8 +201,8 @@
     <ScalarVariable name="tc_ref_damping" valueReference="40" description="TC damping toward the reference velocity B_K" causality="parameter" variability="fixed">
       <Real unit="N.s/m" start="30.0"/>
     </ScalarVariable>
-    <ScalarVariable name="tc_feedforward" valueReference="41" description="TC feed-forward weight of the reference&apos;s mass and damping load (0..1)" causality="parameter" variability="fixed">
-      <Real start="1.0"/>
+    <ScalarVariable name="tc_feedforward" valueReference="41" description="TC feed-forward weight of the reference&apos;s mass and damping load (0..1; 0: TC renders the FML load plus the spring-damper toward the reference)" causality="parameter" variability="fixed">
+      <Real start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="observer_bandwidth" valueReference="42" description="Bandwidth of the controller&apos;s joint-state observer (0: use the velocity estimate)" causality="parameter" variability="fixed">
       <Real unit="rad/s" start="20.0"/>
@@ -265,7 +265,7 @@
       <Real unit="N/m" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="path_centre_x" valueReference="62" description="Path the aan bins and the tunnel follow: ellipse centre x (set as the trajectory&apos;s)" causality="parameter" variability="fixed">
-      <Real unit="m" start="0.0"/>
+      <Real unit="m" start="-0.35"/>
     </ScalarVariable>
     <ScalarVariable name="path_centre_y" valueReference="63" description="Path ellipse centre y" causality="parameter" variability="fixed">
       <Real unit="m" start="0.45"/>

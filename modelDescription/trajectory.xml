@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="trajectory" guid="{c19ac76f-bb54-8cdf-b438-070a6857e6bb}" description="Target path of the PULSR tracking task: the paper&apos;s ellipse (eccentricity 0.94) at constant speed along the arc, a circle, or an out-and-back line" generationTool="pulsr fmi-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="trajectory" guid="{180fb111-94b8-85f5-a902-391fa002b5d0}" description="Target path of the PULSR tracking task: the paper&apos;s ellipse (eccentricity 0.94) at constant speed along the arc, a circle, or an out-and-back line" generationTool="pulsr fmi-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="trajectory" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -38,7 +38,7 @@
       <Enumeration declaredType="Shape" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="centre_x" valueReference="2" description="centre of the path, table frame x" causality="parameter" variability="fixed">
-      <Real unit="m" start="0.0"/>
+      <Real unit="m" start="-0.35"/>
     </ScalarVariable>
     <ScalarVariable name="centre_y" valueReference="3" description="centre of the path, table frame y" causality="parameter" variability="fixed">
       <Real unit="m" start="0.45"/>

@@ -3,7 +3,7 @@
 
 use crate::history::History;
 use crate::model::ArmModel;
-use crate::muscle::{self, MuscleConsts, V_MAX};
+use crate::muscle::{self, FibreSolve, V_MAX};
 use crate::rng::Rng;
 use crate::skeleton::{solve2, Marker};
 use crate::static_opt::StaticOptimizer;
@@ -111,6 +111,15 @@ pub struct VirtualArm {
     ub: Vec<f64>,
     /// Slot of each muscle in the spastic group (usize::MAX if not spastic).
     sp_slot: Vec<usize>,
+    /// How many times each muscle is listed in the FES group.
+    fes_count: Vec<u32>,
+    /// Activation decays of [`muscle::activation_decays`] for `decays_tau`.
+    inv_decays: Vec<(f64, f64)>,
+    decays_tau: f64,
+    /// Step scratch: musculotendon lengths (m), Newton warm starts, fibre solves.
+    scratch_l: Vec<f64>,
+    scratch_guess: Vec<f64>,
+    solves: Vec<FibreSolve>,
     sensed: History,
     reflex: History,
     scratch_h: Vec<f64>,
@@ -197,6 +206,10 @@ impl VirtualArm {
             sp_slot[i] = k;
         }
         let n_sp = model.groups.spastic.len();
+        let mut fes_count = vec![0u32; n];
+        for &i in &model.groups.fes {
+            fes_count[i] += 1;
+        }
         let mut arm = VirtualArm {
             subject,
             max_step,
@@ -231,6 +244,12 @@ impl VirtualArm {
             lb: vec![0.0; n],
             ub: vec![1.0; n],
             sp_slot,
+            fes_count,
+            inv_decays: vec![(1.0, 1.0); n],
+            decays_tau: f64::NAN,
+            scratch_l: vec![0.0; n],
+            scratch_guess: vec![0.0; n],
+            solves: vec![FibreSolve::default(); n],
             sensed: History::new(H_W, cap),
             reflex: History::new(2 * n_sp, cap),
             scratch_h: vec![0.0; H_W],
@@ -489,12 +508,17 @@ impl VirtualArm {
         // 3. Static optimisation with each muscle's force-length-velocity at the current state.
         let mut tau_pass = [0.0; 2];
         let floor = self.subject.error.cocontraction;
-        for i in 0..self.model.len() {
-            let mc: &MuscleConsts = &self.model.consts[i];
-            let r = self.model.paths[i].moment_arms(self.q);
-            let (_, cosp, ..) = muscle::fibre_geometry(mc, self.x[i]);
+        let n = self.model.len();
+        for (i, (mc, p)) in self.model.consts[..n]
+            .iter()
+            .zip(&self.model.paths[..n])
+            .enumerate()
+        {
+            let r = p.moment_arms(self.q);
+            let x = self.x[i];
+            let (_, cosp, ..) = muscle::fibre_geometry(mc, x);
             let v = -(r[0] * self.qd[0] + r[1] * self.qd[1]) / (mc.lceopt * cosp);
-            let (fa, fp) = muscle::fibre_force_split(mc, self.fce_scale[i], self.x[i], v);
+            let (fa, fp) = muscle::fibre_force_split_cos(mc, self.fce_scale[i], x, v, cosp);
             self.cols[i] = [r[0] * fa, r[1] * fa];
             tau_pass[0] += r[0] * fp;
             tau_pass[1] += r[1] * fp;
@@ -522,13 +546,25 @@ impl VirtualArm {
             0.0
         };
         let sig = (1.0 - rho * rho).sqrt();
-        for i in 0..self.model.len() {
+        let tau_lead = c.activation_lead;
+        if tau_lead != self.decays_tau {
+            self.decays_tau = tau_lead;
+            for (d, mc) in self.inv_decays.iter_mut().zip(&self.model.consts) {
+                *d = muscle::activation_decays(mc, tau_lead);
+            }
+        }
+        for i in 0..n {
             self.noise[i] = rho * self.noise[i] + sig * self.rng.normal();
             let a = (self.a_cmd[i] * (1.0 + e.noise_coefficient * self.noise[i])).clamp(0.0, 1.0);
             self.a_cmd[i] = a;
             // 6. Excitation reaching the wanted activation `activation_lead` ahead.
-            self.u_neural[i] =
-                muscle::invert_activation(&self.model.consts[i], self.act[i], a, c.activation_lead);
+            self.u_neural[i] = muscle::invert_activation_with(
+                &self.model.consts[i],
+                self.act[i],
+                a,
+                tau_lead,
+                self.inv_decays[i],
+            );
         }
     }
 
@@ -594,48 +630,13 @@ impl VirtualArm {
                 self.next_tick += ci;
             }
         }
-        let n = self.model.len();
-        // Excitation = neural command + stretch reflex (eq 8, delayed) + FES on the triceps.
-        let sp = self.subject.impairment.spasticity;
-        let n_sp = self.model.groups.spastic.len();
-        if sp.gain > 0.0 && n_sp > 0 {
-            self.reflex
-                .at(self.t - sp.reflex_delay, &mut self.scratch_r);
-        }
-        if h != self.decay_h {
-            self.decay_h = h;
-            self.decay_u.iter_mut().for_each(|v| *v = -1.0);
-        }
-        for i in 0..n {
-            let mut u = self.u_neural[i];
-            let k = self.sp_slot[i];
-            if sp.gain > 0.0 && k != usize::MAX {
-                let (xl, vl) = (self.scratch_r[k], self.scratch_r[n_sp + k]);
-                u += spastic_excitation(&sp, xl, vl);
-            }
-            u = u.clamp(0.0, 1.0);
-            self.exc[i] = u;
-        }
-        if self.fes > 0.0 {
-            for &i in &self.model.groups.fes {
-                self.exc[i] = (self.exc[i] + self.fes).min(1.0);
-            }
-        }
-        // Activation: exact update with the excitation held.
-        for i in 0..n {
-            let u = self.exc[i];
-            if u != self.decay_u[i] {
-                let c = &self.model.consts[i];
-                self.decay[i] = (-(c.c1 * u + c.c2) * h).exp();
-                self.decay_u[i] = u;
-            }
-            self.act[i] = u + (self.act[i] - u) * self.decay[i];
-        }
+        // Skeleton first: it moves under the muscle torque of the previous step, so the fibres
+        // below see the musculotendon lengths at the end of this step.
         if let Some((q, qd)) = prescribed {
             self.q = q;
             self.qd = qd;
         } else {
-            // Skeleton: semi-implicit Euler under muscle, passive and interaction torques.
+            // Semi-implicit Euler under muscle, passive and interaction torques.
             let sk = &self.model.skeleton;
             let pas = sk.passive_moments(self.q, self.qd);
             let fx = sk.hand_force_torques(self.q, self.f_ext);
@@ -645,28 +646,75 @@ impl VirtualArm {
             ];
             (self.q, self.qd) = sk.step_semi_implicit(self.q, self.qd, tau, h);
         }
+        let n = self.model.len();
+        let q = self.q;
+        // Excitation = neural command + stretch reflex (eq 8, delayed) + FES on the triceps;
+        // activation by the exact update with the excitation held; the Newton warm start.
+        let sp = self.subject.impairment.spasticity;
+        let n_sp = self.model.groups.spastic.len();
+        let reflex_on = sp.gain > 0.0 && n_sp > 0;
+        if reflex_on {
+            self.reflex
+                .at(self.t - sp.reflex_delay, &mut self.scratch_r);
+        }
+        if h != self.decay_h {
+            self.decay_h = h;
+            self.decay_u.iter_mut().for_each(|v| *v = -1.0);
+        }
+        let fes = self.fes;
+        let consts = &self.model.consts[..n];
+        let paths = &self.model.paths[..n];
+        let (u_neural, sp_slot, fes_count) =
+            (&self.u_neural[..n], &self.sp_slot[..n], &self.fes_count[..n]);
+        let (exc, act) = (&mut self.exc[..n], &mut self.act[..n]);
+        let (decay, decay_u) = (&mut self.decay[..n], &mut self.decay_u[..n]);
+        let (x, x_prev) = (&mut self.x[..n], &mut self.x_prev[..n]);
+        let (len, guess) = (&mut self.scratch_l[..n], &mut self.scratch_guess[..n]);
+        for i in 0..n {
+            let mut u = u_neural[i];
+            let k = sp_slot[i];
+            if reflex_on && k != usize::MAX {
+                let (xl, vl) = (self.scratch_r[k], self.scratch_r[n_sp + k]);
+                u += spastic_excitation(&sp, xl, vl);
+            }
+            u = u.clamp(0.0, 1.0);
+            if fes > 0.0 {
+                for _ in 0..fes_count[i] {
+                    u = (u + fes).min(1.0);
+                }
+            }
+            exc[i] = u;
+            if u != decay_u[i] {
+                let c = &consts[i];
+                decay[i] = (-(c.c1 * u + c.c2) * h).exp();
+                decay_u[i] = u;
+            }
+            act[i] = u + (act[i] - u) * decay[i];
+            len[i] = paths[i].length(q);
+            guess[i] = 2.0 * x[i] - x_prev[i];
+        }
         // Fibres: implicit Euler on the force balance at the new musculotendon lengths.
+        let solves = &mut self.solves[..n];
+        self.newton_iterations += muscle::implicit_fibre_steps(
+            consts,
+            act,
+            &self.fce_scale[..n],
+            len,
+            x,
+            guess,
+            h,
+            solves,
+        );
+        let vfib = &mut self.vfib[..n];
+        let force = &mut self.force[..n];
         let mut tau_m = [0.0; 2];
         for i in 0..n {
-            let c = &self.model.consts[i];
-            let p = &self.model.paths[i];
-            let l = p.length(self.q);
-            let guess = 2.0 * self.x[i] - self.x_prev[i];
-            let s = muscle::implicit_fibre_step(
-                c,
-                self.act[i],
-                self.fce_scale[i],
-                l,
-                self.x[i],
-                guess,
-                h,
-            );
-            self.newton_iterations += s.iterations as u64;
-            self.x_prev[i] = self.x[i];
-            self.vfib[i] = (s.x - self.x[i]) / h;
-            self.x[i] = s.x;
-            self.force[i] = s.force_n;
-            let r = p.moment_arms(self.q);
+            let s = &solves[i];
+            x_prev[i] = x[i];
+            vfib[i] = (s.x - x[i]) / h;
+            x[i] = s.x;
+            force[i] = s.force_n;
+            let r = paths[i].moment_arms(q);
             tau_m[0] += r[0] * s.force_n;
             tau_m[1] += r[1] * s.force_n;
         }

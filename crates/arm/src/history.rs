@@ -50,13 +50,19 @@ impl History {
             out[..w].iter_mut().for_each(|v| *v = 0.0);
             return;
         }
-        let mut i = self.head;
-        let mut steps = 0;
-        // Walk back to the newest sample not after t.
-        while steps + 1 < self.len && self.times[i] > t {
-            i = (i + self.cap - 1) % self.cap;
-            steps += 1;
+        // The newest sample not after t (or the oldest one): binary search over the number
+        // of samples back from the head, the times increasing towards the head.
+        let back = |k: usize| (self.head + self.cap - k) % self.cap;
+        let (mut lo, mut hi) = (0, self.len - 1);
+        while lo < hi {
+            let mid = (lo + hi) / 2;
+            if self.times[back(mid)] > t {
+                lo = mid + 1;
+            } else {
+                hi = mid;
+            }
         }
+        let i = back(lo);
         let ti = self.times[i];
         if ti > t || i == self.head {
             out[..w].copy_from_slice(&self.data[i * w..i * w + w]);

@@ -9,6 +9,8 @@ use serde::{Deserialize, Serialize};
 
 /// Width of the Gaussian force-length curve (paper eq 4: W = 0.56).
 pub const W: f64 = 0.56;
+/// 1 / W: the hot path multiplies instead of dividing.
+const INV_W: f64 = 1.0 / W;
 /// Force-velocity curvature (paper: A = 0.25).
 pub const A_FV: f64 = 0.25;
 /// Maximal normalised eccentric force (paper: gmax = 1.5).
@@ -67,6 +69,8 @@ pub struct MuscleConsts {
     /// Activation dynamics: c2 = 1/T_deact, c1 = 1/T_act - c2 (paper eq 2).
     pub c1: f64,
     pub c2: f64,
+    /// Smallest admissible fibre length (L_CEopt), see [`min_fibre_length`].
+    pub x_min: f64,
 }
 
 impl MuscleConsts {
@@ -76,18 +80,20 @@ impl MuscleConsts {
         let span = (1.0 + W - p.pee_slack).max(PEE_SPAN_MIN);
         let c2 = 1.0 / p.t_deact;
         let s0 = p.pennation.sin();
+        let sin_p0_sq = s0 * s0;
         MuscleConsts {
             fmax: p.fmax,
             lceopt: p.lceopt,
             see_slack: p.see_slack,
             pee_slack: p.pee_slack,
-            sin_p0_sq: s0 * s0,
+            sin_p0_sq,
             see_k1: K1 / p.fmax,
             see_k2: 1.0 / (U_MAX * p.see_slack).powi(2),
             pee_k1: K1 * p.lceopt / p.fmax,
             pee_k2: 1.0 / (span * span),
             c1: 1.0 / p.t_act - c2,
             c2,
+            x_min: (1.05 * sin_p0_sq.sqrt()).max(0.05),
         }
     }
 }
@@ -95,23 +101,28 @@ impl MuscleConsts {
 /// Gaussian force-length curve F1(x) (eq 4) and its slope.
 #[inline]
 pub fn force_length(x: f64) -> (f64, f64) {
-    let z = (x - 1.0) / W;
+    let z = (x - 1.0) * INV_W;
     let f = (-z * z).exp();
-    (f, -2.0 * z / W * f)
+    (f, (-2.0 * INV_W) * z * f)
 }
 
 /// Force-velocity curve F2(v) (eq 5, DAS3 form) and its slope; v in L_CEopt/s, > 0 lengthening.
 #[inline]
 pub fn force_velocity(v: f64) -> (f64, f64) {
+    // One division per call: f = num / den, f' = (num' den - num den') / den^2.
     if v <= 0.0 {
-        let den = V_MAX - v / A_FV;
-        let f = (V_MAX + v) / den;
+        let den = V_MAX - v * (1.0 / A_FV);
+        let num = V_MAX + v;
+        let inv = 1.0 / den;
+        let f = num * inv;
         // d/dv [(Vmax+v)/(Vmax - v/A)] = (den + (Vmax+v)/A) / den^2
-        (f, (den + (V_MAX + v) / A_FV) / (den * den))
+        (f, (den + num * (1.0 / A_FV)) * inv * inv)
     } else {
         let den = v + C3;
-        let f = (G_MAX * v + C3) / den;
-        (f, (G_MAX * den - (G_MAX * v + C3)) / (den * den))
+        let num = G_MAX * v + C3;
+        let inv = 1.0 / den;
+        let f = num * inv;
+        (f, (G_MAX * den - num) * inv * inv)
     }
 }
 
@@ -151,12 +162,14 @@ pub fn fibre_geometry(c: &MuscleConsts, x: f64) -> (f64, f64, f64, f64) {
         return (c.lceopt * x, 1.0, c.lceopt, 0.0);
     }
     let r = (x * x - c.sin_p0_sq).sqrt();
-    let cosp = r / x;
+    // One division: 1/x = r/(x r), 1/r = x/(x r).
+    let inv_xr = 1.0 / (x * r);
+    let inv_x = r * inv_xr;
     (
         c.lceopt * r,
-        cosp,
-        c.lceopt * x / r,
-        c.sin_p0_sq / (x * x * r),
+        r * inv_x,
+        c.lceopt * x * x * inv_xr,
+        c.sin_p0_sq * inv_xr * inv_x,
     )
 }
 
@@ -164,11 +177,11 @@ pub fn fibre_geometry(c: &MuscleConsts, x: f64) -> (f64, f64, f64, f64) {
 /// from collapsing when a slack tendon lets it shorten at maximal speed.
 #[inline]
 pub fn min_fibre_length(c: &MuscleConsts) -> f64 {
-    (1.05 * c.sin_p0_sq.sqrt()).max(0.05)
+    c.x_min
 }
 
 /// Result of one fibre solve.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct FibreSolve {
     /// New fibre length (L_CEopt).
     pub x: f64,
@@ -180,18 +193,17 @@ pub struct FibreSolve {
 
 /// Newton tolerance on the fibre-length step (L_CEopt) and the iteration cap. A step below it
 /// is applied and ends the solve: Newton's error after it is O(step^2) ~ 1e-12.
-pub const NEWTON_TOL: f64 = 1e-6;
+pub const NEWTON_TOL: f64 = 1e-5;
 pub const NEWTON_MAX: u32 = 8;
 
 /// Force-balance residual R(x) = fibre-side force along the tendon - tendon force (normalised)
-/// and dR/dx, for activation `a`, musculotendon length `l_mtu` (m) and fibre velocity
+/// and dR/dx, for activation times contractile scale `af`, musculotendon length `l_mtu` (m) and fibre velocity
 /// v = v0 + dv_dx x (so implicit Euler, v = (x - x_prev)/h, and a given velocity, dv_dx = 0,
 /// share the code).
-#[inline]
+#[inline(always)]
 fn residual(
     c: &MuscleConsts,
-    a: f64,
-    fce_scale: f64,
+    af: f64,
     l_mtu: f64,
     x: f64,
     v: f64,
@@ -202,7 +214,6 @@ fn residual(
     let (f3, df3) = pee_force(c, x);
     let (proj, cosp, dproj, dcosp) = fibre_geometry(c, x);
     let (f4, df4) = see_force(c, l_mtu - proj - c.see_slack);
-    let af = a * fce_scale;
     let fib = af * f1 * f2 + f3 + BETA * v;
     let dfib = af * (df1 * f2 + f1 * df2 * dv_dx) + df3 + BETA * dv_dx;
     let r = fib * cosp - f4;
@@ -212,6 +223,108 @@ fn residual(
 
 /// Largest fibre length (L_CEopt) the solvers consider: far beyond any force-producing length.
 pub const MAX_FIBRE_LENGTH: f64 = 3.0;
+
+/// State of one safeguarded Newton solve between iterations: lets a batch of fibres advance in
+/// lockstep (independent dependency chains the CPU overlaps) with exactly the scalar algorithm.
+#[derive(Debug, Clone, Copy, Default)]
+struct NewtonState {
+    x: f64,
+    lo: f64,
+    hi: f64,
+    it: u32,
+}
+
+impl NewtonState {
+    #[inline(always)]
+    fn start(c: &MuscleConsts, x_guess: f64) -> NewtonState {
+        let (lo, hi) = (c.x_min, MAX_FIBRE_LENGTH);
+        NewtonState {
+            x: x_guess.clamp(lo, hi),
+            lo,
+            hi,
+            it: 0,
+        }
+    }
+}
+
+/// The problem of one fibre solve: R(x) = 0 with v = (x - x_prev) * inv_h + v_fixed.
+#[derive(Debug, Clone, Copy)]
+struct Balance<'a> {
+    c: &'a MuscleConsts,
+    /// Activation times the contractile Fmax scale.
+    af: f64,
+    l_mtu: f64,
+    x_prev: f64,
+    inv_h: f64,
+    v_fixed: f64,
+    tol: f64,
+    max_it: u32,
+}
+
+impl Balance<'_> {
+    /// One iteration of the safeguarded Newton; `Some` when the solve has ended.
+    #[inline(always)]
+    fn iterate(&self, st: &mut NewtonState) -> Option<FibreSolve> {
+        let c = self.c;
+        if st.it >= self.max_it {
+            return Some(self.finish(st));
+        }
+        let x = st.x;
+        let v = (x - self.x_prev) * self.inv_h + self.v_fixed;
+        let (r, dr, f4, df4) = residual(c, self.af, self.l_mtu, x, v, self.inv_h);
+        st.it += 1;
+        if r < 0.0 {
+            st.lo = x;
+        } else {
+            st.hi = x;
+        }
+        if dr > 0.0 {
+            let step = r / dr;
+            if step.abs() < self.tol {
+                // The tendon force at the final x, to first order (the error is O(step^2)).
+                return Some(FibreSolve {
+                    x: x - step,
+                    force_n: (f4 - df4 * step) * c.fmax,
+                    iterations: st.it,
+                });
+            }
+            let xn = x - step;
+            if xn > st.lo && xn < st.hi {
+                st.x = xn;
+                return None;
+            }
+        }
+        st.x = 0.5 * (st.lo + st.hi);
+        if st.hi - st.lo < self.tol {
+            return Some(self.finish(st));
+        }
+        None
+    }
+
+    /// End of a solve by bisection or the iteration cap: the tendon force at x.
+    #[cold]
+    fn finish(&self, st: &NewtonState) -> FibreSolve {
+        let c = self.c;
+        let (proj, ..) = fibre_geometry(c, st.x);
+        let (f, _) = see_force(c, self.l_mtu - proj - c.see_slack);
+        FibreSolve {
+            x: st.x,
+            force_n: f * c.fmax,
+            iterations: st.it,
+        }
+    }
+
+    /// The whole solve from `x_guess`.
+    #[inline]
+    fn solve(&self, x_guess: f64) -> FibreSolve {
+        let mut st = NewtonState::start(self.c, x_guess);
+        loop {
+            if let Some(s) = self.iterate(&mut st) {
+                return s;
+            }
+        }
+    }
+}
 
 /// Safeguarded Newton on the force balance R(x) = 0 with v = (x - x_prev) * inv_h + v_fixed
 /// (`inv_h` = 1/h for implicit Euler, 0 for a given velocity `v_fixed`). R is negative for
@@ -232,46 +345,85 @@ fn solve_balance(
     tol: f64,
     max_it: u32,
 ) -> FibreSolve {
-    let (mut lo, mut hi) = (min_fibre_length(c), MAX_FIBRE_LENGTH);
-    let mut x = x_guess.clamp(lo, hi);
-    let mut it = 0;
-    while it < max_it {
-        let v = (x - x_prev) * inv_h + v_fixed;
-        let (r, dr, f4, df4) = residual(c, a, fce_scale, l_mtu, x, v, inv_h);
-        it += 1;
-        if r < 0.0 {
-            lo = x;
-        } else {
-            hi = x;
+    Balance {
+        c,
+        af: a * fce_scale,
+        l_mtu,
+        x_prev,
+        inv_h,
+        v_fixed,
+        tol,
+        max_it,
+    }
+    .solve(x_guess)
+}
+
+/// Fibres a batched solve advances together (stack arrays; larger models go in chunks).
+const BATCH: usize = 16;
+
+/// [`implicit_fibre_step`] for every muscle at once: muscle i has constants `consts[i]`,
+/// activation `act[i]`, contractile scale `fce_scale[i]`, musculotendon length `l_mtu[i]` (m),
+/// previous fibre length `x_prev[i]` and warm start `x_guess[i]` (L_CEopt); the results go to
+/// `out[i]`. Same arithmetic as the one-muscle solve (bitwise the same results), but the
+/// fibres iterate in lockstep so that their independent Newton chains overlap in the CPU.
+/// Returns the total Newton iterations. All slices must have the length of `consts`.
+#[allow(clippy::too_many_arguments)]
+pub fn implicit_fibre_steps(
+    consts: &[MuscleConsts],
+    act: &[f64],
+    fce_scale: &[f64],
+    l_mtu: &[f64],
+    x_prev: &[f64],
+    x_guess: &[f64],
+    h: f64,
+    out: &mut [FibreSolve],
+) -> u64 {
+    let n = consts.len();
+    let (act, fce_scale, l_mtu) = (&act[..n], &fce_scale[..n], &l_mtu[..n]);
+    let (x_prev, x_guess, out) = (&x_prev[..n], &x_guess[..n], &mut out[..n]);
+    let inv_h = 1.0 / h;
+    let mut iterations = 0u64;
+    let mut base = 0;
+    while base < n {
+        let m = (n - base).min(BATCH);
+        let mut st = [NewtonState::default(); BATCH];
+        let mut live = [0u8; BATCH];
+        for k in 0..m {
+            st[k] = NewtonState::start(&consts[base + k], x_guess[base + k]);
+            live[k] = k as u8;
         }
-        if dr > 0.0 {
-            let step = r / dr;
-            if step.abs() < tol {
-                // The tendon force at the final x, to first order (the error is O(step^2)).
-                return FibreSolve {
-                    x: x - step,
-                    force_n: (f4 - df4 * step) * c.fmax,
-                    iterations: it,
+        let mut n_live = m;
+        while n_live > 0 {
+            let mut kept = 0;
+            for j in 0..n_live.min(BATCH) {
+                let k = live[j] as usize;
+                let i = base + k;
+                let b = Balance {
+                    c: &consts[i],
+                    af: act[i] * fce_scale[i],
+                    l_mtu: l_mtu[i],
+                    x_prev: x_prev[i],
+                    inv_h,
+                    v_fixed: 0.0,
+                    tol: NEWTON_TOL,
+                    max_it: NEWTON_MAX,
                 };
+                match b.iterate(&mut st[k]) {
+                    Some(s) => {
+                        iterations += s.iterations as u64;
+                        out[i] = s;
+                    }
+                    None => {
+                        live[kept] = k as u8;
+                        kept += 1;
+                    }
+                }
             }
-            let xn = x - step;
-            if xn > lo && xn < hi {
-                x = xn;
-                continue;
-            }
+            n_live = kept;
         }
-        x = 0.5 * (lo + hi);
-        if hi - lo < tol {
-            break;
-        }
+        base += m;
     }
-    let (proj, ..) = fibre_geometry(c, x);
-    let (f, _) = see_force(c, l_mtu - proj - c.see_slack);
-    FibreSolve {
-        x,
-        force_n: f * c.fmax,
-        iterations: it,
-    }
+    iterations
 }
 
 /// One implicit-Euler step of the fibre (DAS3 contraction dynamics): find the fibre length x at
@@ -324,10 +476,23 @@ pub fn equilibrium_fibre_length(
 /// the current state.
 #[inline]
 pub fn fibre_force_split(c: &MuscleConsts, fce_scale: f64, x: f64, v: f64) -> (f64, f64) {
+    let (_, cosp, ..) = fibre_geometry(c, x);
+    fibre_force_split_cos(c, fce_scale, x, v, cosp)
+}
+
+/// [`fibre_force_split`] with the cosine of the pennation at x already known (from
+/// [`fibre_geometry`]).
+#[inline]
+pub fn fibre_force_split_cos(
+    c: &MuscleConsts,
+    fce_scale: f64,
+    x: f64,
+    v: f64,
+    cosp: f64,
+) -> (f64, f64) {
     let (f1, _) = force_length(x);
     let (f2, _) = force_velocity(v);
     let (f3, _) = pee_force(c, x);
-    let (_, cosp, ..) = fibre_geometry(c, x);
     (
         fce_scale * f1 * f2 * cosp * c.fmax,
         (f3 + BETA * v) * cosp * c.fmax,
@@ -344,11 +509,30 @@ pub fn activation_step(c: &MuscleConsts, a0: f64, u: f64, h: f64) -> f64 {
 /// The excitation in [0, 1] that, held for `tau` seconds, brings activation from `a0` to
 /// `a_target` (clipped when out of reach): inverts eq 2 ahead of time.
 pub fn invert_activation(c: &MuscleConsts, a0: f64, a_target: f64, tau: f64) -> f64 {
-    let g = |u: f64| activation_step(c, a0, u, tau) - a_target;
-    if g(0.0) >= 0.0 {
+    invert_activation_with(c, a0, a_target, tau, activation_decays(c, tau))
+}
+
+/// The activation decay factors over `tau` with the excitation held at 0 and at 1:
+/// (exp(-c2 tau), exp(-(c1 + c2) tau)). They depend on the muscle and `tau` only, so a caller
+/// inverting every control tick computes them once ([`invert_activation_with`]).
+pub fn activation_decays(c: &MuscleConsts, tau: f64) -> (f64, f64) {
+    ((-c.c2 * tau).exp(), (-(c.c1 + c.c2) * tau).exp())
+}
+
+/// [`invert_activation`] with the decay factors of [`activation_decays`] (c, tau) given.
+#[inline]
+pub fn invert_activation_with(
+    c: &MuscleConsts,
+    a0: f64,
+    a_target: f64,
+    tau: f64,
+    decays: (f64, f64),
+) -> f64 {
+    // The two ends of eq 2's exact update: u = 0 and u = 1 held for tau.
+    if a0 * decays.0 - a_target >= 0.0 {
         return 0.0;
     }
-    if g(1.0) <= 0.0 {
+    if 1.0 + (a0 - 1.0) * decays.1 - a_target <= 0.0 {
         return 1.0;
     }
     // g is increasing on [0, 1] (a higher held excitation never ends lower); safeguarded Newton.

@@ -5,6 +5,7 @@
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
+mod experiment;
 mod registry;
 mod run;
 
@@ -22,12 +23,15 @@ enum Command {
     /// Run one co-simulation system described in a JSON file; write the recorded variables
     /// to DIR/results.csv and a run summary to DIR/summary.json.
     Run(run::RunArgs),
+    /// Run an experiment of many trials in parallel and write its results, figures and report.
+    Experiment(experiment::ExperimentArgs),
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
-        Command::Run(args) => run::execute(&args),
+        Command::Run(args) => run::execute(&args).map_err(|e| e.to_string()),
+        Command::Experiment(args) => experiment::execute(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,5 +1,7 @@
 //! The in-process twins of the FMUs, by model identifier, for `--in-process`.
 
+use pulsr_fmu_models::arm::ArmFmu;
+use pulsr_fmu_models::pulsr::PulsrFmu;
 use pulsr_fmu_models::trajectory::TrajectoryFmu;
 use pulsr_master::analytic::{Integrator, SpringMass};
 use pulsr_master::ModelRegistry;
@@ -10,4 +12,6 @@ pub fn models() -> ModelRegistry {
         .with::<SpringMass>()
         .with::<Integrator>()
         .with::<TrajectoryFmu>()
+        .with::<ArmFmu>()
+        .with::<PulsrFmu>()
 }

@@ -131,11 +131,12 @@ fn fit_conic(pts: &[(f64, f64)]) -> ([f64; 5], f64) {
             .max_by(|&a, &b| n[a][c].abs().total_cmp(&n[b][c].abs()))
             .unwrap();
         n.swap(c, p);
-        for r in 0..5 {
+        let pivot = n[c];
+        for (r, row) in n.iter_mut().enumerate() {
             if r != c {
-                let f = n[r][c] / n[c][c];
-                for k in c..6 {
-                    n[r][k] -= f * n[c][k];
+                let f = row[c] / pivot[c];
+                for (x, p) in row.iter_mut().zip(pivot.iter()).skip(c) {
+                    *x -= f * p;
                 }
             }
         }
@@ -219,8 +220,10 @@ fn run_trajectory_example_writes_the_ellipse() {
         .output()
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    assert_eq!(
-        std::fs::read_to_string(out.join("results.csv")).unwrap(),
-        std::fs::read_to_string(out2.join("results.csv")).unwrap()
-    );
+    let fmi = std::fs::read_to_string(out.join("results.csv")).unwrap();
+    let in_proc = std::fs::read_to_string(out2.join("results.csv")).unwrap();
+    for (n, (a, b)) in fmi.lines().zip(in_proc.lines()).enumerate() {
+        assert_eq!(a, b, "line {n} differs between FMI and --in-process");
+    }
+    assert_eq!(fmi.lines().count(), in_proc.lines().count());
 }

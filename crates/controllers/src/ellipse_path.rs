@@ -22,11 +22,11 @@ pub struct EllipsePath {
 }
 
 impl Default for EllipsePath {
-    /// The trajectory FMU's default ellipse: centre (0, 0.45) m, a = 0.11 m, e = 0.94 (the
-    /// paper's), major axis along y.
+    /// The trajectory FMU's default ellipse: centre (-0.35, 0.45) m (0.40 m in front of the
+    /// default shoulder), a = 0.11 m, e = 0.94 (the paper's), major axis along y.
     fn default() -> Self {
         Self {
-            centre: [0.0, 0.45],
+            centre: [-0.35, 0.45],
             semi_major: 0.11,
             eccentricity: 0.94,
             orientation: PI / 2.0,
@@ -65,14 +65,14 @@ impl EllipsePath {
 
     /// `p` in the local frame (major axis along x').
     #[inline]
-    fn to_local(&self, p: [f64; 2]) -> [f64; 2] {
+    fn local_of(&self, p: [f64; 2]) -> [f64; 2] {
         let (s, c) = self.orientation.sin_cos();
         let d = [p[0] - self.centre[0], p[1] - self.centre[1]];
         [c * d[0] + s * d[1], -s * d[0] + c * d[1]]
     }
 
     #[inline]
-    fn to_table(&self, l: [f64; 2]) -> [f64; 2] {
+    fn table_of(&self, l: [f64; 2]) -> [f64; 2] {
         let (s, c) = self.orientation.sin_cos();
         [
             self.centre[0] + c * l[0] - s * l[1],
@@ -83,7 +83,7 @@ impl EllipsePath {
     /// Parametric angle of `p` about the centre, in [0, 2 pi): `atan2(y'/b, x'/a)`.
     #[inline]
     pub fn angle_of(&self, p: [f64; 2]) -> f64 {
-        let l = self.to_local(p);
+        let l = self.local_of(p);
         let t = (l[1] / self.semi_minor()).atan2(l[0] / self.semi_major);
         if t < 0.0 {
             t + TAU
@@ -108,21 +108,24 @@ impl EllipsePath {
     pub fn nearest(&self, p: [f64; 2]) -> [f64; 2] {
         let a = self.semi_major;
         let b = self.semi_minor();
-        let l = self.to_local(p);
+        let l = self.local_of(p);
         let (px, py) = (l[0].abs(), l[1].abs());
-        let (mut tx, mut ty) = (std::f64::consts::FRAC_1_SQRT_2, std::f64::consts::FRAC_1_SQRT_2);
+        let (mut tx, mut ty) = (
+            std::f64::consts::FRAC_1_SQRT_2,
+            std::f64::consts::FRAC_1_SQRT_2,
+        );
         let d2 = a * a - b * b;
-        for _ in 0..4 {
+        for _ in 0..3 {
             let (x, y) = (a * tx, b * ty);
             let ex = d2 * tx * tx * tx / a;
             let ey = -d2 * ty * ty * ty / b;
             let (rx, ry) = (x - ex, y - ey);
             let (qx, qy) = (px - ex, py - ey);
-            let r = rx.hypot(ry);
-            let q = qx.hypot(qy).max(1e-300);
+            let r = (rx * rx + ry * ry).sqrt();
+            let q = (qx * qx + qy * qy).sqrt().max(1e-300);
             tx = ((qx * r / q + ex) / a).clamp(0.0, 1.0);
             ty = ((qy * r / q + ey) / b).clamp(0.0, 1.0);
-            let t = tx.hypot(ty).max(1e-300);
+            let t = (tx * tx + ty * ty).sqrt().max(1e-300);
             tx /= t;
             ty /= t;
         }
@@ -137,7 +140,7 @@ impl EllipsePath {
         }
         let (s, c) = t.sin_cos();
         let foot = [(a * c).copysign(l[0]), (b * s).copysign(l[1])];
-        self.to_table(foot)
+        self.table_of(foot)
     }
 }
 
@@ -166,18 +169,21 @@ mod tests {
                 let mut best = f64::INFINITY;
                 for k in 0..20000 {
                     let t = TAU * k as f64 / 20000.0;
-                    let q = e.to_table([a * t.cos(), b * t.sin()]);
+                    let q = e.table_of([a * t.cos(), b * t.sin()]);
                     best = best.min((q[0] - p[0]).hypot(q[1] - p[1]));
                 }
                 // the returned point lies on the ellipse
-                let l = e.to_local(n);
+                let l = e.local_of(n);
                 let on = (l[0] / a).powi(2) + (l[1] / b).powi(2);
                 assert!((on - 1.0).abs() < 1e-12, "off the ellipse: {on}");
                 worst = worst.max(dn - best);
             }
         }
         // the dense grid resolves the distance to ~ (a dt)^2 / (2 r), far below 1e-6 m
-        assert!(worst < 1e-6, "nearest point farther than the dense search by {worst} m");
+        assert!(
+            worst < 1e-6,
+            "nearest point farther than the dense search by {worst} m"
+        );
     }
 
     #[test]
@@ -186,7 +192,7 @@ mod tests {
         let (a, b) = (e.semi_major, e.semi_minor());
         for k in 0..100 {
             let t = TAU * (k as f64 + 0.5) / 100.0;
-            let p = e.to_table([a * t.cos(), b * t.sin()]);
+            let p = e.table_of([a * t.cos(), b * t.sin()]);
             assert_eq!(e.bin_of(p, 100), k);
         }
     }

@@ -102,15 +102,22 @@ impl ImpedanceGains {
     ///
     /// TC: K_K = 600 N/m and B_K = 30 N s/m give, with the 1.5 kg mass and 30 N s/m,
     /// a natural frequency of 20 rad/s and a damping ratio of 1.0 (critically damped); the
-    /// FINDINGS study saw 300-1000 N/m lower a subject's error most. AT: 50 per metre, i.e.
-    /// full stimulation at 2 cm of outward error beyond a 2 mm dead band.
+    /// FINDINGS study saw 300-1000 N/m lower a subject's error most. kappa = 0: TC renders the
+    /// same 1.5 kg / 30 N s/m load as FML plus the spring-damper toward the reference, so a
+    /// subject practised on the FML load (the virtual human's internal load model) feels the
+    /// load it expects and the spring only corrects its errors. With kappa = 1 the robot
+    /// also cancels the load along the reference; a subject still pushing against the load
+    /// it expects then leads the target by about B_d v / K_K (5 mm at 0.1 m/s), and TC
+    /// raised the unimpaired subject's RMSE from 3.9 to 4.5 mm instead of lowering it.
+    /// AT: 50 per metre, i.e. full stimulation at 2 cm of outward error beyond a 2 mm dead
+    /// band.
     pub fn paper() -> Self {
         Self {
             mass: 1.5,
             damping: 30.0,
             stiffness: 600.0,
             ref_damping: 30.0,
-            feedforward: 1.0,
+            feedforward: 0.0,
             velocity_lag: 0.0,
             observer_bandwidth: 20.0,
             friction_compensation: 1.0,

@@ -69,7 +69,7 @@ impl PathGains {
     pub fn wall_force(&self, x: [f64; 2], v: [f64; 2]) -> ([f64; 2], f64) {
         let p = self.path.nearest(x);
         let r = [x[0] - p[0], x[1] - p[1]];
-        let d = r[0].hypot(r[1]);
+        let d = (r[0] * r[0] + r[1] * r[1]).sqrt();
         if d <= self.half_width || d <= 0.0 {
             return ([0.0; 2], d);
         }
@@ -158,11 +158,20 @@ mod tests {
         let c = g.path.centre;
         let b = g.path.semi_minor();
         // on the minor axis (x direction for orientation pi/2): the path point is (c_x + b, c_y)
-        for (off, expect) in [(0.0, 0.0), (0.009, 0.0), (-0.009, 0.0), (0.015, -5.0), (0.03, -20.0)] {
+        for (off, expect) in [
+            (0.0, 0.0),
+            (0.009, 0.0),
+            (-0.009, 0.0),
+            (0.015, -5.0),
+            (0.03, -20.0),
+        ] {
             let x = [c[0] + b + off, c[1]];
             let (f, d) = g.wall_force(x, [0.0; 2]);
             assert!((d - off.abs()).abs() < 1e-12, "distance {d}");
-            assert!((f[0] - expect).abs() < 1e-9 && f[1].abs() < 1e-9, "{off}: {f:?}");
+            assert!(
+                (f[0] - expect).abs() < 1e-9 && f[1].abs() < 1e-9,
+                "{off}: {f:?}"
+            );
         }
         // moving back inward fast: the damper cannot pull outward
         let (f, _) = g.wall_force([c[0] + b + 0.011, c[1]], [-1.0, 0.0]);

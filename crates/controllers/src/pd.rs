@@ -52,7 +52,11 @@ pub struct PdController {
 }
 
 impl PdController {
-    pub fn new(model: RobotModel, estimator: EstimatorGains, gains: PdGains) -> Result<Self, String> {
+    pub fn new(
+        model: RobotModel,
+        estimator: EstimatorGains,
+        gains: PdGains,
+    ) -> Result<Self, String> {
         gains.validate()?;
         Ok(Self {
             core: TaskSpaceCore::new(model, estimator)?,

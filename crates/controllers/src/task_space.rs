@@ -206,7 +206,15 @@ impl TaskSpaceCore {
 
     /// Stores the acceleration the plant would have under `tau` and the measured force.
     #[inline]
-    fn predict(&mut self, k: &Kinematics, m: &Mat2, c: [f64; 2], fr: [f64; 2], tau: [f64; 2], f_meas: [f64; 2]) {
+    fn predict(
+        &mut self,
+        k: &Kinematics,
+        m: &Mat2,
+        c: [f64; 2],
+        fr: [f64; 2],
+        tau: [f64; 2],
+        f_meas: [f64; 2],
+    ) {
         let jtf = mat_t_vec(&k.jac, f_meas);
         let rhs = [
             tau[0] - c[0] - fr[0] + jtf[0],

@@ -19,7 +19,8 @@
 //! set these give, so a controller FMU runs exactly the law pulsr.fmu runs built in.
 //!
 //! Timing: each `fmi2DoStep(t, h)` samples the inputs as they are at t, updates the law with
-//! dt = t - (previous t) (h at the first step) and holds the command as the output. In the
+//! dt = the previous step's size (the interval since the last sample; h at the first step)
+//! and holds the command as the output. In the
 //! master's Gauss-Seidel order trajectory, (arm,) controller, pulsr, the robot applies over
 //! [t, t + h] the command computed from its own sensor sample at t, exactly as its built-in
 //! law would.
@@ -80,13 +81,41 @@ pub mod vr {
 
 /// The interface inputs: (name, unit, description).
 pub const INPUTS: &[(&str, Option<&str>, &str)] = &[
-    ("encoder_theta1", Some("rad"), "Encoder 1 angle (quantised theta1, from table +x, counter-clockwise)"),
-    ("encoder_theta2", Some("rad"), "Encoder 2 angle (quantised theta2)"),
-    ("omega1_est", Some("rad/s"), "Joint 1 velocity estimated from the encoder counts"),
-    ("omega2_est", Some("rad/s"), "Joint 2 velocity estimated from the encoder counts"),
-    ("force_sensor_x", Some("N"), "Force sensor at B, x: the force the user exerts ON the robot, table frame"),
-    ("force_sensor_y", Some("N"), "Force sensor at B, y (table frame, away from the subject)"),
-    ("force_sensor_z", Some("N"), "Force sensor at B, z (vertical; unused by the planar laws)"),
+    (
+        "encoder_theta1",
+        Some("rad"),
+        "Encoder 1 angle (quantised theta1, from table +x, counter-clockwise)",
+    ),
+    (
+        "encoder_theta2",
+        Some("rad"),
+        "Encoder 2 angle (quantised theta2)",
+    ),
+    (
+        "omega1_est",
+        Some("rad/s"),
+        "Joint 1 velocity estimated from the encoder counts",
+    ),
+    (
+        "omega2_est",
+        Some("rad/s"),
+        "Joint 2 velocity estimated from the encoder counts",
+    ),
+    (
+        "force_sensor_x",
+        Some("N"),
+        "Force sensor at B, x: the force the user exerts ON the robot, table frame",
+    ),
+    (
+        "force_sensor_y",
+        Some("N"),
+        "Force sensor at B, y (table frame, away from the subject)",
+    ),
+    (
+        "force_sensor_z",
+        Some("N"),
+        "Force sensor at B, z (vertical; unused by the planar laws)",
+    ),
     ("target_x", Some("m"), "Reference position x, table frame"),
     ("target_y", Some("m"), "Reference position y, table frame"),
     ("target_vx", Some("m/s"), "Reference velocity x"),
@@ -153,9 +182,15 @@ law_spec!(Path, PathControllerFmu, "path", "controller_path", 7,
     "Path (tunnel) control (Duschau-Wicke et al. 2010): no force inside a channel around the path, walls outside, timing free",
     ["path_centre_x", "path_centre_y", "path_semi_major", "path_eccentricity", "path_orientation",
      "tunnel_half_width", "tunnel_stiffness", "tunnel_damping", "path_mass", "path_damping"]);
-law_spec!(Pd, PdControllerFmu, "pd", "controller_pd", 8,
+law_spec!(
+    Pd,
+    PdControllerFmu,
+    "pd",
+    "controller_pd",
+    8,
     "PD position control (passive guidance) onto the reference with model feed-forward",
-    ["pd_stiffness", "pd_damping", "pd_feedforward"]);
+    ["pd_stiffness", "pd_damping", "pd_feedforward"]
+);
 
 /// Every controller FMU: (name, modelIdentifier).
 pub const CONTROLLER_FMUS: &[(&str, &str)] = &[
@@ -172,6 +207,19 @@ fn default_velocity_lag() -> f64 {
     0.5 * 1e-3 + 0.005
 }
 
+/// Input start values: the robot at rest with B on pulsr's default hand position (the
+/// default ellipse centre, (-0.35, 0.45) m) and the reference there, so that an unconnected
+/// controller FMU starts in a regular pose, not at the folded singularity of angles 0.
+fn input_starts() -> [f64; 13] {
+    let c = pulsr_robot::workspace::ELLIPSE_CENTRE;
+    let q = pulsr_robot::Geometry::paper()
+        .inverse(c)
+        .unwrap_or([0.0, 1.9]);
+    [
+        q[0], q[1], 0.0, 0.0, 0.0, 0.0, 0.0, c[0], c[1], 0.0, 0.0, 0.0, 0.0,
+    ]
+}
+
 /// Names of the Real parameters of law `S`, in value-reference order.
 fn param_names<S: LawSpec>() -> impl Iterator<Item = &'static str> {
     COMMON_PARAMS
@@ -181,7 +229,9 @@ fn param_names<S: LawSpec>() -> impl Iterator<Item = &'static str> {
         .chain(S::GAINS.iter().copied())
 }
 
-fn pulsr_param(name: &str) -> Option<&'static (&'static str, Option<&'static str>, f64, &'static str)> {
+fn pulsr_param(
+    name: &str,
+) -> Option<&'static (&'static str, Option<&'static str>, f64, &'static str)> {
     REAL_PARAMS.iter().find(|p| p.0 == name)
 }
 
@@ -233,6 +283,7 @@ fn table<S: LawSpec>() -> Vec<Variable> {
             description: "Number of phase bins of the path".into(),
         });
     }
+    let starts = input_starts();
     for (i, (name, unit, desc)) in INPUTS.iter().enumerate() {
         v.push(Variable {
             name: name.to_string(),
@@ -240,16 +291,31 @@ fn table<S: LawSpec>() -> Vec<Variable> {
             causality: Causality::Input,
             variability: Variability::Continuous,
             ty: VarType::Real {
-                start: Some(0.0),
+                start: Some(starts[i]),
                 unit: *unit,
             },
             description: desc.to_string(),
         });
     }
     for (vref, name, unit, desc) in [
-        (vr::TAU1_CMD, "tau1_cmd", Some("N.m"), "Motor 1 torque command at the joint (+ increases theta1)"),
-        (vr::TAU2_CMD, "tau2_cmd", Some("N.m"), "Motor 2 torque command at the joint (+ increases theta2)"),
-        (vr::FES, "fes", None, "FES level on the triceps, 0..1 (to pulsr's fes_cmd)"),
+        (
+            vr::TAU1_CMD,
+            "tau1_cmd",
+            Some("N.m"),
+            "Motor 1 torque command at the joint (+ increases theta1)",
+        ),
+        (
+            vr::TAU2_CMD,
+            "tau2_cmd",
+            Some("N.m"),
+            "Motor 2 torque command at the joint (+ increases theta2)",
+        ),
+        (
+            vr::FES,
+            "fes",
+            None,
+            "FES level on the triceps, 0..1 (to pulsr's fes_cmd)",
+        ),
     ] {
         v.push(Variable {
             name: name.into(),
@@ -283,8 +349,8 @@ pub struct ControllerFmu<S: LawSpec> {
     law: Option<BuiltinController>,
     out: ControllerOutput,
     singular: bool,
-    /// Communication point of the last step (s).
-    t_prev: Option<f64>,
+    /// Size of the last communication step (s): the interval since the last sample.
+    h_prev: Option<f64>,
     #[serde(skip)]
     _law: PhantomData<S>,
 }
@@ -370,11 +436,11 @@ impl<S: LawSpec> Model for ControllerFmu<S> {
             params,
             impedance_mode: 1,
             aan_bins: 100,
-            inputs: [0.0; 13],
+            inputs: input_starts(),
             law: None,
             out: ControllerOutput::default(),
             singular: false,
-            t_prev: None,
+            h_prev: None,
             _law: PhantomData,
         })
     }
@@ -390,18 +456,19 @@ impl<S: LawSpec> Model for ControllerFmu<S> {
         self.law = Some(law);
         self.out = ControllerOutput::default();
         self.singular = false;
-        self.t_prev = None;
+        self.h_prev = None;
         Ok(())
     }
 
     fn do_step(&mut self, t: f64, h: f64) -> ModelResult<()> {
-        let dt = match self.t_prev {
-            Some(tp) if t > tp => t - tp,
-            _ => h,
-        };
+        // the interval since the last sample is the last step's size (h at the first)
+        let dt = self.h_prev.unwrap_or(h);
         let inp = self.input(t);
         let Some(law) = &mut self.law else {
-            return Err(format!("{}: do_step before exit_initialization", S::MODEL_IDENTIFIER));
+            return Err(format!(
+                "{}: do_step before exit_initialization",
+                S::MODEL_IDENTIFIER
+            ));
         };
         let mut out = law.update(&inp, dt);
         if !(out.tau[0].is_finite() && out.tau[1].is_finite()) {
@@ -411,10 +478,14 @@ impl<S: LawSpec> Model for ControllerFmu<S> {
                 self.inputs
             ));
         }
-        out.fes = if out.fes.is_finite() { out.fes.clamp(0.0, 1.0) } else { 0.0 };
+        out.fes = if out.fes.is_finite() {
+            out.fes.clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
         self.out = out;
         self.singular = law.near_singular();
-        self.t_prev = Some(t);
+        self.h_prev = Some(h);
         Ok(())
     }
 
@@ -444,7 +515,9 @@ impl<S: LawSpec> Model for ControllerFmu<S> {
             self.inputs[(vref - vr::INPUT0) as usize] = value;
             return Ok(());
         }
-        Err(format!("no settable Real variable with value reference {vref}"))
+        Err(format!(
+            "no settable Real variable with value reference {vref}"
+        ))
     }
 
     fn get_integer(&self, vref: u32) -> ModelResult<i32> {
@@ -473,7 +546,9 @@ impl<S: LawSpec> Model for ControllerFmu<S> {
                 self.aan_bins = value;
                 Ok(())
             }
-            _ => Err(format!("no settable Integer variable with value reference {vref}")),
+            _ => Err(format!(
+                "no settable Integer variable with value reference {vref}"
+            )),
         }
     }
 
@@ -523,7 +598,10 @@ mod tests {
         names::<AssistAsNeeded>();
         names::<Path>();
         names::<Pd>();
-        assert!(REAL_PARAMS.len() < 100, "pulsr Real parameters overflow into vr 100");
+        assert!(
+            REAL_PARAMS.len() < 100,
+            "pulsr Real parameters overflow into vr 100"
+        );
     }
 
     #[test]
@@ -545,7 +623,14 @@ mod tests {
                 .unwrap()
                 .unwrap();
             assert_eq!(law, builtin, "{}", S::NAME);
-            assert_eq!(law.name(), if S::NAME == "impedance" { "impedance" } else { S::NAME });
+            assert_eq!(
+                law.name(),
+                if S::NAME == "impedance" {
+                    "impedance"
+                } else {
+                    S::NAME
+                }
+            );
         }
         same::<Impedance>(1);
         same::<Admittance>(5);
@@ -567,13 +652,19 @@ mod tests {
         c.set_real(k as u32, -1.0).unwrap();
         let e = c.exit_initialization().unwrap_err();
         assert!(e.contains("mass"), "{e}");
-        assert!(c.do_step(0.0, 1e-3).unwrap_err().contains("before exit_initialization"));
+        assert!(c
+            .do_step(0.0, 1e-3)
+            .unwrap_err()
+            .contains("before exit_initialization"));
         let mut i = ImpedanceControllerFmu::instantiate(&InstantiateContext {
             instance_name: "i".into(),
             resources_dir: None,
         })
         .unwrap();
-        assert!(i.set_integer(vr::IMPEDANCE_MODE, 4).unwrap_err().contains("impedance_mode"));
+        assert!(i
+            .set_integer(vr::IMPEDANCE_MODE, 4)
+            .unwrap_err()
+            .contains("impedance_mode"));
         assert!(i.set_integer(vr::AAN_BINS, 4).is_err());
     }
 }

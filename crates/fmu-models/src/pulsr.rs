@@ -18,8 +18,8 @@
 use fmi_export::{
     Causality, InstantiateContext, Model, ModelInfo, ModelResult, VarType, Variability, Variable,
 };
-use pulsr_robot::workspace::ELLIPSE_CENTRE;
 use pulsr_controllers::{AanGains, AdmittanceGains, EllipsePath, PathGains, PdGains};
+use pulsr_robot::workspace::ELLIPSE_CENTRE;
 use pulsr_robot::{
     ActuatorParams, ControlMode, EncoderParams, ForceOutput, ForceSensorParams, Geometry,
     HandState, ImpedanceGains, ImpedanceMode, LawGains, PulsrConfig, PulsrSystem, Reference,
@@ -254,8 +254,8 @@ pub(crate) const REAL_PARAMS: &[(&str, Option<&str>, f64, &str)] = &[
     (
         "tc_feedforward",
         None,
-        1.0,
-        "TC feed-forward weight of the reference's mass and damping load (0..1)",
+        0.0,
+        "TC feed-forward weight of the reference's mass and damping load (0..1; 0: TC renders the FML load plus the spring-damper toward the reference)",
     ),
     (
         "observer_bandwidth",
@@ -377,13 +377,13 @@ pub(crate) const REAL_PARAMS: &[(&str, Option<&str>, f64, &str)] = &[
     (
         "path_centre_x",
         Some("m"),
-        0.0,
+        pulsr_trajectory::DEFAULT_CENTRE[0],
         "Path the aan bins and the tunnel follow: ellipse centre x (set as the trajectory's)",
     ),
     (
         "path_centre_y",
         Some("m"),
-        0.45,
+        pulsr_trajectory::DEFAULT_CENTRE[1],
         "Path ellipse centre y",
     ),
     (
@@ -401,7 +401,7 @@ pub(crate) const REAL_PARAMS: &[(&str, Option<&str>, f64, &str)] = &[
     (
         "path_orientation",
         Some("rad"),
-        1.570_796_326_794_896_6,
+        std::f64::consts::FRAC_PI_2,
         "Path ellipse: angle of the major axis from the table x axis",
     ),
     (
@@ -973,7 +973,10 @@ fn mode_error(m: i32) -> String {
         .enumerate()
         .map(|(i, n)| format!("{} ({n})", i + 1))
         .collect();
-    format!("controller_mode = {m}: expected one of {}", items.join(", "))
+    format!(
+        "controller_mode = {m}: expected one of {}",
+        items.join(", ")
+    )
 }
 
 impl Model for PulsrFmu {
@@ -1245,6 +1248,9 @@ mod tests {
         let mut m = instance();
         m.set_integer(vr::CONTROLLER_MODE, 2).unwrap();
         m.set_boolean(vr::STRAP_ATTACHED, false).unwrap();
+        // with the load fed forward along the reference, TC alone tracks the ellipse
+        // (the default kappa = 0 leaves the lag B_d v / K_K for a subject to close)
+        m.set_real(by_name("tc_feedforward"), 1.0).unwrap();
         let c = ELLIPSE_CENTRE;
         let w = std::f64::consts::TAU / 5.0;
         let (a, b) = (0.0375, 0.11);

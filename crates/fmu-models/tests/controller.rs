@@ -32,10 +32,24 @@ fn target(t: f64) -> [f64; 6] {
     let (a, b) = (0.0375, 0.11);
     let w = std::f64::consts::TAU / 5.0;
     let (s, c) = (w * t).sin_cos();
-    [-0.35 + a * c, 0.45 + b * s, -a * w * s, b * w * c, -a * w * w * c, -b * w * w * s]
+    [
+        -0.35 + a * c,
+        0.45 + b * s,
+        -a * w * s,
+        b * w * c,
+        -a * w * w * c,
+        -b * w * w * s,
+    ]
 }
 
-const TARGETS: [&str; 6] = ["target_x", "target_y", "target_vx", "target_vy", "target_ax", "target_ay"];
+const TARGETS: [&str; 6] = [
+    "target_x",
+    "target_y",
+    "target_vx",
+    "target_vy",
+    "target_ax",
+    "target_ay",
+];
 const SENSORS: [&str; 7] = [
     "encoder_theta1",
     "encoder_theta2",
@@ -48,7 +62,8 @@ const SENSORS: [&str; 7] = [
 
 fn pulsr(mode: i32) -> PulsrFmu {
     let mut p: PulsrFmu = new();
-    p.set_integer(vr::<PulsrFmu>("controller_mode"), mode).unwrap();
+    p.set_integer(vr::<PulsrFmu>("controller_mode"), mode)
+        .unwrap();
     p.set_real(vr::<PulsrFmu>("force_noise_sd"), 0.2).unwrap();
     // path and aan laid on the reference ellipse
     p.set_real(vr::<PulsrFmu>("path_centre_x"), -0.35).unwrap();
@@ -74,10 +89,12 @@ impl Hand {
 }
 
 fn set_hand_and_target(p: &mut PulsrFmu, hand: &Hand, t: f64) {
-    for (n, v) in ["hand_x", "hand_y", "hand_vx", "hand_vy"]
-        .iter()
-        .zip([hand.pos[0], hand.pos[1], hand.vel[0], hand.vel[1]])
-    {
+    for (n, v) in ["hand_x", "hand_y", "hand_vx", "hand_vy"].iter().zip([
+        hand.pos[0],
+        hand.pos[1],
+        hand.vel[0],
+        hand.vel[1],
+    ]) {
         p.set_real(vr::<PulsrFmu>(n), v).unwrap();
     }
     for (n, v) in TARGETS.iter().zip(target(t)) {
@@ -97,7 +114,10 @@ fn force_on_hand(p: &PulsrFmu) -> [f64; 2] {
 fn run_builtin(mode: i32, n: usize, time: impl Fn(usize) -> f64) -> Vec<[f64; 5]> {
     let mut p = pulsr(mode);
     let r0 = target(0.0);
-    let mut hand = Hand { pos: [r0[0], r0[1]], vel: [r0[2], r0[3]] };
+    let mut hand = Hand {
+        pos: [r0[0], r0[1]],
+        vel: [r0[2], r0[3]],
+    };
     set_hand_and_target(&mut p, &hand, 0.0);
     p.enter_initialization(0.0).unwrap();
     p.exit_initialization().unwrap();
@@ -114,15 +134,28 @@ fn run_builtin(mode: i32, n: usize, time: impl Fn(usize) -> f64) -> Vec<[f64; 5]
 
 fn outputs(p: &PulsrFmu) -> [f64; 5] {
     let g = |n: &str| p.get_real(vr::<PulsrFmu>(n)).unwrap();
-    [g("ee_x"), g("ee_y"), g("force_hand_x"), g("force_hand_y"), g("fes")]
+    [
+        g("ee_x"),
+        g("ee_y"),
+        g("force_hand_x"),
+        g("force_hand_y"),
+        g("fes"),
+    ]
 }
 
-fn run_external<C: Model>(setup: impl Fn(&mut C), n: usize, time: impl Fn(usize) -> f64) -> Vec<[f64; 5]> {
+fn run_external<C: Model>(
+    setup: impl Fn(&mut C),
+    n: usize,
+    time: impl Fn(usize) -> f64,
+) -> Vec<[f64; 5]> {
     let mut p = pulsr(4);
     let mut c: C = new();
     setup(&mut c);
     let r0 = target(0.0);
-    let mut hand = Hand { pos: [r0[0], r0[1]], vel: [r0[2], r0[3]] };
+    let mut hand = Hand {
+        pos: [r0[0], r0[1]],
+        vel: [r0[2], r0[3]],
+    };
     set_hand_and_target(&mut p, &hand, 0.0);
     c.enter_initialization(0.0).unwrap();
     p.enter_initialization(0.0).unwrap();
@@ -134,15 +167,21 @@ fn run_external<C: Model>(setup: impl Fn(&mut C), n: usize, time: impl Fn(usize)
         // Gauss-Seidel: hand (the arm), then the controller on pulsr's sample at t, then pulsr
         hand.step(t, force_on_hand(&p));
         for s in SENSORS {
-            c.set_real(vr::<C>(s), p.get_real(vr::<PulsrFmu>(s)).unwrap()).unwrap();
+            c.set_real(vr::<C>(s), p.get_real(vr::<PulsrFmu>(s)).unwrap())
+                .unwrap();
         }
         for (name, v) in TARGETS.iter().zip(target(t + H)) {
             c.set_real(vr::<C>(name), v).unwrap();
         }
         c.do_step(t, time(k + 1) - t).unwrap();
         set_hand_and_target(&mut p, &hand, t + H);
-        for (from, to) in [("tau1_cmd", "tau1_cmd"), ("tau2_cmd", "tau2_cmd"), ("fes", "fes_cmd")] {
-            p.set_real(vr::<PulsrFmu>(to), c.get_real(vr::<C>(from)).unwrap()).unwrap();
+        for (from, to) in [
+            ("tau1_cmd", "tau1_cmd"),
+            ("tau2_cmd", "tau2_cmd"),
+            ("fes", "fes_cmd"),
+        ] {
+            p.set_real(vr::<PulsrFmu>(to), c.get_real(vr::<C>(from)).unwrap())
+                .unwrap();
         }
         p.do_step(t, time(k + 1) - t).unwrap();
         out.push(outputs(&p));
@@ -168,19 +207,78 @@ fn accumulated(k: usize) -> f64 {
 
 fn compare<C: Model>(mode: i32, setup: impl Fn(&mut C) + Copy) {
     let n = 4000;
+    // the master's communication points t0 + k h (h = t_{k+1} - t_k varies in the last
+    // bits) and accumulated ones: bit-identical with both
     let times: Vec<f64> = (0..=n).map(accumulated).collect();
-    let a = run_builtin(mode, n, |k| times[k]);
-    let b = run_external::<C>(setup, n, |k| times[k]);
-    // the hand really pushes and the robot really moves
-    let fmax = a.iter().map(|r| r[2].hypot(r[3])).fold(0.0, f64::max);
-    assert!(fmax > 0.5, "strap force {fmax} N");
-    assert_eq!(a, b, "{}: built-in and standalone trajectories differ", C::info().model_name);
-    // with the master's time points t0 + k h the standalone's dt differs from pulsr's
-    // accumulated sample interval in the last bits: the trajectories agree to round-off
-    let c = run_external::<C>(setup, n, |k| k as f64 * H);
-    let d = max_dev(&a, &c);
-    eprintln!("{}: bit-identical with accumulated time; max |dx| {d:e} m with t = k h", C::info().model_name);
-    assert!(d < 1e-9, "{d}");
+    for (what, time) in [
+        (
+            "k h",
+            Box::new(|k: usize| k as f64 * H) as Box<dyn Fn(usize) -> f64>,
+        ),
+        ("accumulated", Box::new(move |k: usize| times[k])),
+    ] {
+        let a = run_builtin(mode, n, &time);
+        let b = run_external::<C>(setup, n, &time);
+        // the hand really pushes and the robot really moves
+        let fmax = a.iter().map(|r| r[2].hypot(r[3])).fold(0.0, f64::max);
+        assert!(fmax > 0.5, "strap force {fmax} N");
+        let d = max_dev(&a, &b);
+        assert_eq!(
+            a,
+            b,
+            "{} (t = {what}): built-in and standalone trajectories differ (max |dx| {d:e} m)",
+            C::info().model_name
+        );
+    }
+    // the comparison can fail: a one-step-late command (controller after pulsr) differs
+    let late = run_external_late::<C>(setup, n);
+    let a = run_builtin(mode, n, |k| k as f64 * H);
+    let d = max_dev(&a, &late);
+    eprintln!(
+        "{}: bit-identical; one step late: max |dx| {d:e} m",
+        C::info().model_name
+    );
+    assert!(d > 1e-7, "{d}");
+}
+
+/// The controller stepped after pulsr (Jacobi-like: it acts on a sample one step old).
+fn run_external_late<C: Model>(setup: impl Fn(&mut C), n: usize) -> Vec<[f64; 5]> {
+    let mut p = pulsr(4);
+    let mut c: C = new();
+    setup(&mut c);
+    let r0 = target(0.0);
+    let mut hand = Hand {
+        pos: [r0[0], r0[1]],
+        vel: [r0[2], r0[3]],
+    };
+    set_hand_and_target(&mut p, &hand, 0.0);
+    c.exit_initialization().unwrap();
+    p.exit_initialization().unwrap();
+    let mut out = Vec::with_capacity(n);
+    for k in 0..n {
+        let t = k as f64 * H;
+        hand.step(t, force_on_hand(&p));
+        set_hand_and_target(&mut p, &hand, t + H);
+        for (from, to) in [
+            ("tau1_cmd", "tau1_cmd"),
+            ("tau2_cmd", "tau2_cmd"),
+            ("fes", "fes_cmd"),
+        ] {
+            p.set_real(vr::<PulsrFmu>(to), c.get_real(vr::<C>(from)).unwrap())
+                .unwrap();
+        }
+        p.do_step(t, H).unwrap();
+        for s in SENSORS {
+            c.set_real(vr::<C>(s), p.get_real(vr::<PulsrFmu>(s)).unwrap())
+                .unwrap();
+        }
+        for (name, v) in TARGETS.iter().zip(target(t + H)) {
+            c.set_real(vr::<C>(name), v).unwrap();
+        }
+        c.do_step(t, H).unwrap();
+        out.push(outputs(&p));
+    }
+    out
 }
 
 #[test]
@@ -191,16 +289,20 @@ fn builtin_and_standalone_admittance_agree_bit_for_bit() {
 #[test]
 fn builtin_and_standalone_aan_agree_bit_for_bit() {
     compare::<AanControllerFmu>(6, |c| {
-        c.set_real(vr::<AanControllerFmu>("path_centre_x"), -0.35).unwrap();
-        c.set_real(vr::<AanControllerFmu>("path_centre_y"), 0.45).unwrap();
+        c.set_real(vr::<AanControllerFmu>("path_centre_x"), -0.35)
+            .unwrap();
+        c.set_real(vr::<AanControllerFmu>("path_centre_y"), 0.45)
+            .unwrap();
     });
 }
 
 #[test]
 fn builtin_and_standalone_path_agree_bit_for_bit() {
     compare::<PathControllerFmu>(7, |c| {
-        c.set_real(vr::<PathControllerFmu>("path_centre_x"), -0.35).unwrap();
-        c.set_real(vr::<PathControllerFmu>("path_centre_y"), 0.45).unwrap();
+        c.set_real(vr::<PathControllerFmu>("path_centre_x"), -0.35)
+            .unwrap();
+        c.set_real(vr::<PathControllerFmu>("path_centre_y"), 0.45)
+            .unwrap();
     });
 }
 
@@ -213,7 +315,8 @@ fn builtin_and_standalone_pd_agree_bit_for_bit() {
 fn builtin_and_standalone_impedance_agree_bit_for_bit_in_every_mode() {
     for mode in 1..=3 {
         compare::<ImpedanceControllerFmu>(mode, move |c| {
-            c.set_integer(vr::<ImpedanceControllerFmu>("impedance_mode"), mode).unwrap();
+            c.set_integer(vr::<ImpedanceControllerFmu>("impedance_mode"), mode)
+                .unwrap();
         });
     }
 }

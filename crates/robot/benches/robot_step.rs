@@ -1,5 +1,7 @@
-//! One 1 ms communication step of the robot with the built-in impedance controller (FML and
-//! TC), strap attached to a hand moving on a circle, default 4 sub-steps.
+//! One 1 ms communication step of the robot with each built-in law (impedance FML and TC,
+//! admittance, assist-as-needed, path, PD) and in external mode (fixed torques: the plant,
+//! drives and sensors alone), strap attached to a hand moving on a circle, default 4
+//! sub-steps, one control sample per step.
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use pulsr_robot::workspace::ELLIPSE_CENTRE;
 use pulsr_robot::{
@@ -7,11 +9,21 @@ use pulsr_robot::{
 };
 
 fn bench(c: &mut Criterion) {
-    for (name, mode) in [("fml", ImpedanceMode::Fml), ("tc", ImpedanceMode::Tc)] {
-        let cfg = PulsrConfig {
-            control: ControlMode::Impedance(mode),
+    for (name, control) in [
+        ("fml", ControlMode::Impedance(ImpedanceMode::Fml)),
+        ("tc", ControlMode::Impedance(ImpedanceMode::Tc)),
+        ("admittance", ControlMode::Admittance),
+        ("aan", ControlMode::AssistAsNeeded),
+        ("path", ControlMode::Path),
+        ("pd", ControlMode::Pd),
+        ("external", ControlMode::External),
+    ] {
+        let mut cfg = PulsrConfig {
+            control,
             ..Default::default()
         };
+        cfg.laws.aan.path.centre = ELLIPSE_CENTRE;
+        cfg.laws.path.path.centre = ELLIPSE_CENTRE;
         let mut sys = PulsrSystem::new(cfg).unwrap();
         let hand = HandState {
             pos: ELLIPSE_CENTRE,

@@ -312,6 +312,13 @@ pub struct PulsrSystem {
     tau_applied: [f64; 2],
     since_control: f64,
     last_sample_time: f64,
+    /// The last step had exactly one control sample, at its start: the next step's first
+    /// sample interval is then exactly that step's size `prev_h` (not a difference of
+    /// accumulated times, which differs in the last bits from the master's step).
+    #[serde(default)]
+    regular_samples: bool,
+    #[serde(default)]
+    prev_h: f64,
     time: f64,
     outputs: PulsrOutputs,
     /// Energy bookkeeping over the whole run (J): work of the motors, of the forces on B,
@@ -351,6 +358,8 @@ impl PulsrSystem {
             tau_applied: [0.0; 2],
             since_control: f64::INFINITY,
             last_sample_time: 0.0,
+            regular_samples: false,
+            prev_h: 0.0,
             time: 0.0,
             outputs: PulsrOutputs::default(),
             energy: EnergyLedger::default(),
@@ -400,6 +409,8 @@ impl PulsrSystem {
         self.tau_applied = [0.0; 2];
         self.since_control = f64::INFINITY;
         self.last_sample_time = t0;
+        self.regular_samples = false;
+        self.prev_h = 0.0;
         let input = ControllerInput {
             time: t0,
             theta: enc,
@@ -445,10 +456,12 @@ impl PulsrSystem {
         };
         let fb = [fs[0] + self.push_prev[0], fs[1] + self.push_prev[1]];
         let t = self.time;
+        // the previous sample was at the end of the previous step: the interval is the
+        // step just taken
         let dt = if self.presample.is_none() {
             self.config.control_period
         } else {
-            (t - self.last_sample_time).max(1e-12)
+            self.prev_h
         };
         let force = self.force_sensor.read(fb);
         let theta = self.encoder_angles();
@@ -540,6 +553,8 @@ impl PulsrSystem {
         let mut saturated = [false; 2];
         let mut singular_ctrl = false;
         let push = inp.push;
+        let mut samples = 0u32;
+        let mut first_at_start = false;
         for k in 0..n {
             let s = k as f64 / n as f64;
             let hand = hand0.lerp(&hand1, s);
@@ -554,11 +569,15 @@ impl PulsrSystem {
                 let t = self.time + k as f64 * hs;
                 let dt = if self.since_control.is_infinite() {
                     self.config.control_period
+                } else if k == 0 && self.regular_samples {
+                    self.prev_h
                 } else {
                     (t - self.last_sample_time).max(1e-12)
                 };
                 self.control(t, dt, fb, inp, hs);
                 self.since_control = 0.0;
+                samples += 1;
+                first_at_start |= k == 0;
                 singular_ctrl |= self.controller.as_ref().is_some_and(|c| c.near_singular());
                 saturated[0] |= self.actuators.saturated[0];
                 saturated[1] |= self.actuators.saturated[1];
@@ -579,6 +598,8 @@ impl PulsrSystem {
             self.since_control += hs;
         }
         self.time += h;
+        self.regular_samples = samples == 1 && first_at_start;
+        self.prev_h = h;
         self.hand_prev = hand1;
         self.outputs.force_hand = match self.config.force_output {
             ForceOutput::MeanImpulse => [-impulse[0] / h, -impulse[1] / h],

@@ -3,6 +3,7 @@
 //! admittance renders its virtual mass and damping; assist-as-needed's assistance grows with
 //! the error and fades when the subject does well; path control exerts no force inside its
 //! channel and pushes back outside; PD tracks the ellipse.
+#![allow(clippy::needless_range_loop)]
 mod common;
 use common::{ellipse, lsq2};
 use pulsr_controllers::{AdmittanceGains, EllipsePath};
@@ -43,8 +44,12 @@ fn free_config(control: ControlMode, geometry: Geometry) -> PulsrConfig {
 fn push_profile(t: f64) -> [f64; 2] {
     let w = std::f64::consts::TAU;
     [
-        1.5 * (w * 0.5 * t).sin() + 1.0 * (w * 1.3 * t + 0.4).sin() + 0.8 * (w * 2.7 * t + 1.1).sin(),
-        1.5 * (w * 0.6 * t + 0.9).sin() + 1.0 * (w * 1.7 * t + 2.0).sin() + 0.8 * (w * 3.1 * t + 0.3).sin(),
+        1.5 * (w * 0.5 * t).sin()
+            + 1.0 * (w * 1.3 * t + 0.4).sin()
+            + 0.8 * (w * 2.7 * t + 1.1).sin(),
+        1.5 * (w * 0.6 * t + 0.9).sin()
+            + 1.0 * (w * 1.7 * t + 2.0).sin()
+            + 0.8 * (w * 3.1 * t + 0.3).sin(),
     ]
 }
 
@@ -152,7 +157,8 @@ fn aan_laps(
             // the subject's step (predictor) with the strap force of the robot's last step
             let fh = sys.outputs().force_hand;
             for i in 0..2 {
-                let fs = k_s * (r.pos[i] - hand.pos[i]) + d_s * (r.vel[i] - hand.vel[i])
+                let fs = k_s * (r.pos[i] - hand.pos[i])
+                    + d_s * (r.vel[i] - hand.vel[i])
                     + ff * m_h * r.acc[i];
                 hand.vel[i] += H * (fs + fh[i]) / m_h;
                 hand.pos[i] += H * hand.vel[i];
@@ -187,11 +193,22 @@ fn assist_as_needed_grows_with_the_error_and_fades_when_the_subject_does_well() 
     cfg.strap.attached = true;
     let mut sys = PulsrSystem::new(cfg).unwrap();
     let r0 = ellipse(ELLIPSE_CENTRE, 0.0);
-    sys.initialize(0.0, HandState { pos: r0.pos, vel: r0.vel }, r0).unwrap();
+    sys.initialize(
+        0.0,
+        HandState {
+            pos: r0.pos,
+            vel: r0.vel,
+        },
+        r0,
+    )
+    .unwrap();
     // a weak subject: soft, no anticipation
     let weak = aan_laps(&mut sys, 10, 40.0, 5.0, 0.0);
     for (i, (e, _, k)) in weak.iter().enumerate() {
-        eprintln!("weak lap {i}: mean error {:.2} mm, mean stiffness {k:.1} N/m", e * 1e3);
+        eprintln!(
+            "weak lap {i}: mean error {:.2} mm, mean stiffness {k:.1} N/m",
+            e * 1e3
+        );
     }
     // assistance grows while the error is large, and the error falls as it grows
     for w in weak.windows(2) {
@@ -204,17 +221,27 @@ fn assist_as_needed_grows_with_the_error_and_fades_when_the_subject_does_well() 
     // then a good subject: stiff and anticipating; the assistance fades
     let good = aan_laps(&mut sys, 40, 2000.0, 100.0, 1.0);
     for (i, (e, _, k)) in good.iter().enumerate() {
-        eprintln!("good lap {i}: mean error {:.3} mm, mean stiffness {k:.2} N/m", e * 1e3);
+        eprintln!(
+            "good lap {i}: mean error {:.3} mm, mean stiffness {k:.2} N/m",
+            e * 1e3
+        );
     }
     for w in good.windows(2) {
         assert!(w[1].2 < w[0].2, "assistance did not fade: {good:?}");
     }
     let k_end = good[39].2;
-    assert!(k_end < 0.3 * weak[9].2, "assistance did not fade: {k_end} vs {}", weak[9].2);
+    assert!(
+        k_end < 0.3 * weak[9].2,
+        "assistance did not fade: {k_end} vs {}",
+        weak[9].2
+    );
     // it settles near the fixed point g e / (1 - f) of the small error the law sees
     // (its error is B's, from the encoders: B's true error is the proxy here)
     let fixed = 3000.0 * good[39].1 / 0.1;
-    assert!((k_end - fixed).abs() < 0.3 * fixed, "{k_end} vs fixed point {fixed}");
+    assert!(
+        (k_end - fixed).abs() < 0.3 * fixed,
+        "{k_end} vs fixed point {fixed}"
+    );
 }
 
 #[test]
@@ -238,9 +265,22 @@ fn path_control_exerts_no_force_inside_the_channel_and_pushes_back_outside() {
     for k in 0..1500 {
         let t = k as f64 * H;
         let w = std::f64::consts::TAU;
-        let f = [0.3 * (w * 2.0 * t).sin(), 1.0 * (w * 1.0 * t).sin() + 0.5 * (w * 3.3 * t).sin()];
-        sys.step(H, &StepInputs { push: f, reference: r0, ..Default::default() }).unwrap();
-        let Some(BuiltinController::Path(c)) = sys.controller() else { panic!() };
+        let f = [
+            0.3 * (w * 2.0 * t).sin(),
+            1.0 * (w * 1.0 * t).sin() + 0.5 * (w * 3.3 * t).sin(),
+        ];
+        sys.step(
+            H,
+            &StepInputs {
+                push: f,
+                reference: r0,
+                ..Default::default()
+            },
+        )
+        .unwrap();
+        let Some(BuiltinController::Path(c)) = sys.controller() else {
+            panic!()
+        };
         if c.distance() < gains.half_width {
             inside_steps += 1;
             assert_eq!(c.wall_force(), [0.0, 0.0], "wall force inside at t = {t}");
@@ -254,27 +294,55 @@ fn path_control_exerts_no_force_inside_the_channel_and_pushes_back_outside() {
     let ee = sys.outputs().ee_pos;
     let d_end = EllipsePath::nearest(&gains.path, ee);
     let d_end = (ee[0] - d_end[0]).hypot(ee[1] - d_end[1]);
-    assert!(inside_steps == 1500, "left the channel: {inside_steps} of 1500 steps inside, d = {d_end}");
+    assert!(
+        inside_steps == 1500,
+        "left the channel: {inside_steps} of 1500 steps inside, d = {d_end}"
+    );
     let [m, bd] = lsq2(&rows);
     eprintln!("path, inside the channel: identified {m:.3} kg, {bd:.3} N s/m");
     assert!((m - gains.mass).abs() < 0.05 * gains.mass, "mass {m}");
-    assert!((bd - gains.damping).abs() < 0.1 * gains.damping, "damping {bd}");
+    assert!(
+        (bd - gains.damping).abs() < 0.1 * gains.damping,
+        "damping {bd}"
+    );
 
     // 2) outside: a steady outward push F0 settles at d = w + F0 / K_w
     let mut sys = PulsrSystem::new(cfg).unwrap();
     sys.initialize(0.0, HandState::default(), r0).unwrap();
     let f0 = 10.0;
     for _ in 0..4000 {
-        sys.step(H, &StepInputs { push: [f0, 0.0], reference: r0, ..Default::default() }).unwrap();
+        sys.step(
+            H,
+            &StepInputs {
+                push: [f0, 0.0],
+                reference: r0,
+                ..Default::default()
+            },
+        )
+        .unwrap();
     }
     let ee = sys.outputs().ee_pos;
     let p = gains.path.nearest(ee);
     let d = (ee[0] - p[0]).hypot(ee[1] - p[1]);
     let expect = gains.half_width + f0 / gains.wall_stiffness;
-    let Some(BuiltinController::Path(c)) = sys.controller() else { panic!() };
-    eprintln!("path, outward push {f0} N: d = {:.3} mm (expected {:.3} mm), wall force {:?}", d * 1e3, expect * 1e3, c.wall_force());
-    assert!((d - expect).abs() < 0.05 * (expect - gains.half_width), "d = {d}, expected {expect}");
-    assert!((c.wall_force()[0] + f0).abs() < 0.05 * f0, "{:?}", c.wall_force());
+    let Some(BuiltinController::Path(c)) = sys.controller() else {
+        panic!()
+    };
+    eprintln!(
+        "path, outward push {f0} N: d = {:.3} mm (expected {:.3} mm), wall force {:?}",
+        d * 1e3,
+        expect * 1e3,
+        c.wall_force()
+    );
+    assert!(
+        (d - expect).abs() < 0.05 * (expect - gains.half_width),
+        "d = {d}, expected {expect}"
+    );
+    assert!(
+        (c.wall_force()[0] + f0).abs() < 0.05 * f0,
+        "{:?}",
+        c.wall_force()
+    );
 }
 
 #[test]
@@ -293,10 +361,18 @@ fn pd_tracks_the_ellipse_without_an_arm() {
         for k in 0..10_000 {
             let t = k as f64 * H;
             let r = ellipse(ELLIPSE_CENTRE, t);
-            sys.step(H, &StepInputs { reference: r, ..Default::default() }).unwrap();
+            sys.step(
+                H,
+                &StepInputs {
+                    reference: r,
+                    ..Default::default()
+                },
+            )
+            .unwrap();
             // the law acts on the reference at the start of the step
             let r1 = ellipse(ELLIPSE_CENTRE, t + H);
-            let e = (sys.outputs().ee_pos[0] - r1.pos[0]).hypot(sys.outputs().ee_pos[1] - r1.pos[1]);
+            let e =
+                (sys.outputs().ee_pos[0] - r1.pos[0]).hypot(sys.outputs().ee_pos[1] - r1.pos[1]);
             if t > 1.0 {
                 worst = worst.max(e);
                 ss += e * e;
@@ -304,9 +380,12 @@ fn pd_tracks_the_ellipse_without_an_arm() {
             }
         }
         let rms = (ss / n as f64).sqrt();
-        eprintln!("pd l1={}: after 1 s max error {:.3} mm, RMS {:.3} mm", g.l1, worst * 1e3, rms * 1e3);
+        eprintln!(
+            "pd l1={}: after 1 s max error {:.3} mm, RMS {:.3} mm",
+            g.l1,
+            worst * 1e3,
+            rms * 1e3
+        );
         assert!(worst < 1e-3, "max tracking error {worst} m");
     }
 }
-
-

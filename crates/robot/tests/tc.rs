@@ -93,7 +93,13 @@ fn run_tc(geometry: Geometry, gains: ImpedanceGains, e0: [f64; 2]) -> Run {
 fn tc_converges_onto_the_ellipse_as_its_second_order_error_model() {
     for g in [Geometry::paper(), Geometry::paper_second()] {
         let e0 = [0.02, -0.01];
-        let r = run_tc(g, ImpedanceGains::paper(), e0);
+        // kappa = 1: with the load fed forward along the reference, the error obeys the
+        // second-order model exactly (the default kappa = 0 leaves a B_d v / K_K lag).
+        let gains = ImpedanceGains {
+            feedforward: 1.0,
+            ..ImpedanceGains::paper()
+        };
+        let r = run_tc(g, gains, e0);
         eprintln!(
             "l1 = {}: transient deviation from the 2nd-order model {:.3} mm; tracking RMS {:.3} mm, max {:.3} mm",
             g.l1,
@@ -125,6 +131,7 @@ fn tc_error_model_holds_when_underdamped() {
         stiffness: 400.0,
         ref_damping: 0.0,
         damping: 14.7,
+        feedforward: 1.0,
         ..ImpedanceGains::paper()
     };
     let r = run_tc(Geometry::paper(), gains, [0.02, 0.0]);
