@@ -41,8 +41,9 @@ def check_one(path):
 
     with zipfile.ZipFile(path) as z:
         inside = z.read("modelDescription.xml").decode("utf-8")
-        if f"binaries/linux64/{name}.so" not in z.namelist():
-            fail(f"{name}: binaries/linux64/{name}.so missing from the FMU")
+        mid = fmpy.read_model_description(path).coSimulation.modelIdentifier
+        if f"binaries/linux64/{mid}.so" not in z.namelist():
+            fail(f"{name}: binaries/linux64/{mid}.so missing from the FMU")
     checked_in = os.path.join(ROOT, "modelDescription", name + ".xml")
     if os.path.isfile(checked_in):
         with open(checked_in, encoding="utf-8") as f:

@@ -32,7 +32,9 @@ fn main() {
         let t = &targets[k + 1];
         err2 += (h[0] - t.pos[0]).powi(2) + (h[1] - t.pos[1]).powi(2);
     }
-    let cpu = cpu_ns().zip(cpu0).map(|(b, a)| (b - a) as f64 / steps.max(1) as f64 * 1e-3);
+    let cpu = cpu_ns()
+        .zip(cpu0)
+        .map(|(b, a)| (b - a) as f64 / steps.max(1) as f64 * 1e-3);
     let h = a.hand();
     if let Some(us) = cpu {
         eprintln!("{name}: {us:.3} us CPU per step (loop incl. error sums)");

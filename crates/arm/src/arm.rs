@@ -664,8 +664,11 @@ impl VirtualArm {
         let fes = self.fes;
         let consts = &self.model.consts[..n];
         let paths = &self.model.paths[..n];
-        let (u_neural, sp_slot, fes_count) =
-            (&self.u_neural[..n], &self.sp_slot[..n], &self.fes_count[..n]);
+        let (u_neural, sp_slot, fes_count) = (
+            &self.u_neural[..n],
+            &self.sp_slot[..n],
+            &self.fes_count[..n],
+        );
         let (exc, act) = (&mut self.exc[..n], &mut self.act[..n]);
         let (decay, decay_u) = (&mut self.decay[..n], &mut self.decay_u[..n]);
         let (x, x_prev) = (&mut self.x[..n], &mut self.x_prev[..n]);

@@ -192,7 +192,9 @@ pub struct FibreSolve {
 }
 
 /// Newton tolerance on the fibre-length step (L_CEopt) and the iteration cap. A step below it
-/// is applied and ends the solve: Newton's error after it is O(step^2) ~ 1e-12.
+/// is applied and ends the solve: Newton's error after it is O(step^2) ~ 1e-10 L_CEopt, four
+/// orders below implicit Euler's own error per 1 ms step (~1e-6). (1e-6 cost 1.71 iterations
+/// per solve on the ellipse, 1e-5 costs 1.24; the hand moves by 0.2 um over a 5 s lap.)
 pub const NEWTON_TOL: f64 = 1e-5;
 pub const NEWTON_MAX: u32 = 8;
 

@@ -5,6 +5,7 @@
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
+mod bench;
 mod experiment;
 mod registry;
 mod run;
@@ -25,6 +26,9 @@ enum Command {
     Run(run::RunArgs),
     /// Run an experiment of many trials in parallel and write its results, figures and report.
     Experiment(experiment::ExperimentArgs),
+    /// Time one paper trial on one core: the Rust master over the FMUs, in-process and the
+    /// fmpy master; FMI overhead, speed-up, per-unit split; optionally the whole experiment.
+    Bench(bench::BenchArgs),
 }
 
 fn main() -> ExitCode {
@@ -32,6 +36,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Run(args) => run::execute(&args).map_err(|e| e.to_string()),
         Command::Experiment(args) => experiment::execute(&args),
+        Command::Bench(args) => bench::execute(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

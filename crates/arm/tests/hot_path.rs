@@ -1,0 +1,149 @@
+//! The hot path's guarantees: a communication step and a control tick allocate nothing, the
+//! batched fibre solve is the one-muscle solve (bitwise), and the delayed-history lookup finds
+//! the same samples as a plain backward walk.
+use pulsr_arm::history::History;
+use pulsr_arm::muscle::{self, FibreSolve};
+use pulsr_arm::task::Ellipse;
+use pulsr_arm::{ArmModel, Subject, VirtualArm, DEFAULT_SHOULDER, ELLIPSE_CENTRE_FROM_SHOULDER};
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+
+/// Counts the allocations of the current thread (tests run on several threads).
+struct Counting;
+
+thread_local! {
+    static ALLOCS: Cell<u64> = const { Cell::new(0) };
+}
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        let _ = ALLOCS.try_with(|c| c.set(c.get() + 1));
+        System.alloc(layout)
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        System.dealloc(ptr, layout)
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        let _ = ALLOCS.try_with(|c| c.set(c.get() + 1));
+        System.realloc(ptr, layout, new_size)
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn allocations() -> u64 {
+    ALLOCS.with(|c| c.get())
+}
+
+#[test]
+fn stepping_every_subject_allocates_nothing() {
+    let mut m = ArmModel::default_model();
+    m.skeleton.shoulder = DEFAULT_SHOULDER;
+    let e = Ellipse::paper([
+        DEFAULT_SHOULDER[0],
+        DEFAULT_SHOULDER[1] + ELLIPSE_CENTRE_FROM_SHOULDER,
+    ]);
+    let targets: Vec<_> = (0..400).map(|k| e.target(k as f64 * 1e-3)).collect();
+    // The counter is live: an allocation on this thread shows.
+    let probe = allocations();
+    drop(std::hint::black_box(vec![1u8; 10]));
+    assert!(allocations() > probe);
+    for s in Subject::ALL {
+        let mut a = VirtualArm::new(m.clone(), s.params(), 3).unwrap();
+        a.initialize(0.0, targets[0], [0.0; 2], 0.0);
+        let before = allocations();
+        let mut ticks = 0;
+        for (k, tg) in targets.iter().enumerate() {
+            // A nonzero force and FES so that every branch of the step runs.
+            a.set_inputs(*tg, [1.0, -0.5], if k > 200 { 0.3 } else { 0.0 });
+            a.step(1e-3);
+            ticks += 1;
+        }
+        // A longer communication step (internal sub-steps) and a prescribed motion too.
+        a.step(2.5e-3);
+        a.step_prescribed(a.q(), [0.0; 2], 1e-3);
+        let n = allocations() - before;
+        assert_eq!(n, 0, "{}: {n} allocations in {ticks} steps", s.name());
+        assert!(a.hand()[0].is_finite() && a.newton_iterations() > 0);
+    }
+}
+
+#[test]
+fn batched_fibre_solve_equals_the_one_muscle_solve() {
+    let m = ArmModel::default_model();
+    let q = m.reference_posture;
+    let n = m.len();
+    for (a, dl, dx) in [
+        (0.0, 0.0, 0.0),
+        (0.05, 2e-3, 1e-3),
+        (0.7, -3e-3, -2e-3),
+        (1.0, 1e-2, 5e-2),
+    ] {
+        let act = vec![a; n];
+        let fce = vec![0.8; n];
+        let l: Vec<f64> = m.paths.iter().map(|p| p.length(q) + dl).collect();
+        let x0: Vec<f64> = m
+            .consts
+            .iter()
+            .zip(&l)
+            .map(|(c, l)| muscle::equilibrium_fibre_length(c, a, 0.8, *l - dl, 0.0).x)
+            .collect();
+        let guess: Vec<f64> = x0.iter().map(|x| x + dx).collect();
+        let mut out = vec![FibreSolve::default(); n];
+        let it =
+            muscle::implicit_fibre_steps(&m.consts, &act, &fce, &l, &x0, &guess, 1e-3, &mut out);
+        let mut total = 0;
+        for i in 0..n {
+            let s = muscle::implicit_fibre_step(&m.consts[i], a, 0.8, l[i], x0[i], guess[i], 1e-3);
+            assert_eq!(s, out[i], "{} a {a} dl {dl}", m.names[i]);
+            total += s.iterations as u64;
+        }
+        assert_eq!(it, total);
+    }
+}
+
+#[test]
+fn delayed_lookup_matches_a_backward_walk() {
+    // Reference: walk back from the newest sample to the newest one not after t.
+    fn reference(times: &[f64], data: &[f64], t: f64) -> f64 {
+        let mut i = times.len() - 1;
+        while i > 0 && times[i] > t {
+            i -= 1;
+        }
+        if times[i] > t || i == times.len() - 1 {
+            return data[i];
+        }
+        let (ti, tj) = (times[i], times[i + 1]);
+        let s = if tj > ti {
+            ((t - ti) / (tj - ti)).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        data[i] + s * (data[i + 1] - data[i])
+    }
+    let cap = 16;
+    let mut h = History::new(1, cap);
+    let (mut times, mut data) = (vec![], vec![]);
+    let mut t = 0.0;
+    for k in 0..60 {
+        // Uneven spacing with a repeated time now and then.
+        t += if k % 7 == 3 {
+            0.0
+        } else {
+            1e-3 * (1.0 + (k % 3) as f64)
+        };
+        let v = (k as f64 * 0.37).sin();
+        h.push(t, &[v]);
+        times.push(t);
+        data.push(v);
+        let keep = times.len().min(cap);
+        let (tw, dw) = (&times[times.len() - keep..], &data[data.len() - keep..]);
+        for dt in [-1.0, 0.0, 1e-4, 1e-3, 2.5e-3, 7e-3, 0.02, 0.05, 1.0] {
+            let mut out = [f64::NAN];
+            h.at(t - dt, &mut out);
+            let want = reference(tw, dw, t - dt);
+            assert_eq!(out[0], want, "k {k} dt {dt}");
+        }
+    }
+}

@@ -1,0 +1,544 @@
+//! `pulsr-sim bench`: how fast one paper trial runs on one core with the Rust master over the
+//! FMUs, with the models in-process, and with the fmpy master (scripts/fmpy_master.py); the
+//! FMI overhead, the speed-up over fmpy, where the time goes per unit, and optionally the
+//! wall time of the whole `experiment paper`.
+
+use clap::Args;
+use pulsr_experiment::setup::{self, trial_seed};
+use pulsr_experiment::trial::{self, Models};
+use pulsr_experiment::{Condition, PaperOptions, TrialSpec};
+use pulsr_master::{Loader, RunSummary, SystemDescription};
+use serde_json::{json, Value};
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::time::Instant;
+
+/// Targets of issue 5 (speed).
+const TARGET_RTF: f64 = 1000.0;
+const TARGET_OVERHEAD_PCT: f64 = 5.0;
+const TARGET_SPEEDUP: f64 = 20.0;
+
+#[derive(Debug, Args)]
+pub struct BenchArgs {
+    /// Condition of the benchmarked trial (fml, tc, tc-long-links).
+    #[arg(long, default_value = "tc")]
+    pub condition: String,
+    /// Virtual subject of the benchmarked trial.
+    #[arg(long, default_value = "unimpaired")]
+    pub subject: String,
+    /// Revolutions of the ellipse (5 s each); 2 laps = 10 s simulated, the paper trial.
+    #[arg(long, default_value_t = setup::LAPS)]
+    pub laps: f64,
+    /// Master seed; the trial is trial 0 of this seed, as in `experiment paper`.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Timed runs per Rust configuration (the median is reported; one untimed warm-up run
+    /// comes first).
+    #[arg(long, default_value_t = 5)]
+    pub repeats: usize,
+    /// Timed runs of the fmpy master (the median is reported).
+    #[arg(long, default_value_t = 3)]
+    pub fmpy_repeats: usize,
+    /// Directory holding trajectory.fmu, arm.fmu and pulsr.fmu (from scripts/build-fmus).
+    /// Default: $CARGO_TARGET_DIR/fmus or target/fmus.
+    #[arg(long, value_name = "DIR")]
+    pub fmu_dir: Option<PathBuf>,
+    /// Python with fmpy for the fmpy master. Default: $PULSR_PYTHON, else .venv/bin/python
+    /// (made by .ci/run). The fmpy row is skipped with a note when it is missing.
+    #[arg(long, value_name = "PYTHON")]
+    pub python: Option<PathBuf>,
+    /// The fmpy master script. Default: scripts/fmpy_master.py of this checkout.
+    #[arg(long, value_name = "FILE")]
+    pub fmpy_script: Option<PathBuf>,
+    /// Skip the fmpy master.
+    #[arg(long)]
+    pub no_fmpy: bool,
+    /// Also time the whole `experiment paper` (default options, all cores, into a temporary
+    /// directory that is removed afterwards).
+    #[arg(long)]
+    pub experiment: bool,
+    /// Write every figure as JSON to this file.
+    #[arg(long, value_name = "FILE")]
+    pub json: Option<PathBuf>,
+}
+
+/// Median of a non-empty sample.
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    }
+}
+
+/// Timings of one configuration.
+struct Timing {
+    /// Median wall time of initialization + stepping + termination (s).
+    wall_s: f64,
+    runs_s: Vec<f64>,
+}
+
+impl Timing {
+    fn new(runs_s: Vec<f64>) -> Self {
+        Timing {
+            wall_s: median(runs_s.clone()),
+            runs_s,
+        }
+    }
+}
+
+fn run_once(loader: &mut Loader, desc: &SystemDescription) -> Result<RunSummary, String> {
+    let mut sim = loader.build(desc).map_err(|e| e.to_string())?;
+    sim.run().map_err(|e| e.to_string())
+}
+
+/// Warm-up run (also unpacks and loads the FMUs), then `repeats` timed runs.
+fn time_rust(models: &Models, desc: &SystemDescription, repeats: usize) -> Result<Timing, String> {
+    let mut loader = trial::loader(models);
+    run_once(&mut loader, desc)?;
+    let mut runs = Vec::with_capacity(repeats);
+    for _ in 0..repeats {
+        runs.push(run_once(&mut loader, desc)?.wall_time_s);
+    }
+    Ok(Timing::new(runs))
+}
+
+/// Per-unit do_step time of one profiled run: (unit, seconds) in the algorithm's order,
+/// and the run's wall time.
+fn profile(models: &Models, desc: &SystemDescription) -> Result<(Vec<(String, f64)>, f64), String> {
+    let mut desc = desc.clone();
+    desc.profile_units = true;
+    let mut loader = trial::loader(models);
+    run_once(&mut loader, &desc)?; // warm-up
+    let s = run_once(&mut loader, &desc)?;
+    let units = s.unit_do_step_s.unwrap_or_default();
+    let split = s
+        .order
+        .iter()
+        .map(|n| (n.clone(), units.get(n).copied().unwrap_or(0.0)))
+        .collect();
+    Ok((split, s.wall_time_s))
+}
+
+/// A temporary directory removed on drop.
+struct TempDir(PathBuf);
+
+impl TempDir {
+    fn new(what: &str) -> Result<Self, String> {
+        let nanos = std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .map(|d| d.subsec_nanos())
+            .unwrap_or(0);
+        let p = std::env::temp_dir().join(format!(
+            "pulsr-bench-{what}-{}-{nanos}",
+            std::process::id()
+        ));
+        std::fs::create_dir_all(&p)
+            .map_err(|e| format!("cannot create temporary directory {}: {e}", p.display()))?;
+        Ok(TempDir(p))
+    }
+}
+
+impl Drop for TempDir {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+/// The checkout this binary was built from (for the default script and venv).
+fn workspace_root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+/// Python and script for the fmpy master, or the reason it is skipped.
+fn fmpy_host(a: &BenchArgs) -> Result<(PathBuf, PathBuf), String> {
+    let root = workspace_root();
+    let python = a
+        .python
+        .clone()
+        .or_else(|| std::env::var_os("PULSR_PYTHON").map(PathBuf::from))
+        .unwrap_or_else(|| {
+            let local = PathBuf::from(".venv/bin/python");
+            if local.is_file() {
+                local
+            } else {
+                root.join(".venv/bin/python")
+            }
+        });
+    let script = a.fmpy_script.clone().unwrap_or_else(|| {
+        let local = PathBuf::from("scripts/fmpy_master.py");
+        if local.is_file() {
+            local
+        } else {
+            root.join("scripts/fmpy_master.py")
+        }
+    });
+    if !script.is_file() {
+        return Err(format!(
+            "no fmpy master script at {} (give --fmpy-script)",
+            script.display()
+        ));
+    }
+    let ok = Command::new(&python)
+        .args(["-c", "import fmpy"])
+        .output()
+        .map(|o| o.status.success())
+        .unwrap_or(false);
+    if !ok {
+        return Err(format!(
+            "no Python with fmpy at {} (give --python or set PULSR_PYTHON, or run .ci/run, which creates .venv)",
+            python.display()
+        ));
+    }
+    Ok((python, script))
+}
+
+/// Runs the fmpy master `repeats` times on `desc`; its own timer covers the same span as the
+/// Rust summary (setup_experiment to terminate, without Python start-up and FMU unpacking).
+/// Also returns the largest hand difference from the Rust trajectory `reference`.
+fn time_fmpy(
+    python: &Path,
+    script: &Path,
+    desc: &SystemDescription,
+    repeats: usize,
+    reference: &pulsr_master::Recording,
+) -> Result<(Timing, f64), String> {
+    let tmp = TempDir::new("fmpy")?;
+    let sys = tmp.0.join("system.json");
+    let csv = tmp.0.join("fmpy.csv");
+    let sum = tmp.0.join("summary.json");
+    std::fs::write(&sys, desc.to_json())
+        .map_err(|e| format!("cannot write {}: {e}", sys.display()))?;
+    let mut runs = Vec::with_capacity(repeats);
+    for _ in 0..repeats.max(1) {
+        let out = Command::new(python)
+            .arg(script)
+            .arg("--system")
+            .arg(&sys)
+            .arg("--out")
+            .arg(&csv)
+            .arg("--summary")
+            .arg(&sum)
+            .output()
+            .map_err(|e| format!("cannot run {}: {e}", python.display()))?;
+        if !out.status.success() {
+            return Err(format!(
+                "{} failed: {}{}",
+                script.display(),
+                String::from_utf8_lossy(&out.stdout),
+                String::from_utf8_lossy(&out.stderr)
+            ));
+        }
+        let text = std::fs::read_to_string(&sum)
+            .map_err(|e| format!("cannot read {}: {e}", sum.display()))?;
+        let v: Value = serde_json::from_str(&text)
+            .map_err(|e| format!("{}: not JSON: {e}", sum.display()))?;
+        let wall = v["wall_time_s"]
+            .as_f64()
+            .ok_or_else(|| format!("{}: no wall_time_s", sum.display()))?;
+        runs.push(wall);
+    }
+    let diff = hand_difference(&csv, reference)?;
+    Ok((Timing::new(runs), diff))
+}
+
+/// Largest |hand difference| (m) between the fmpy CSV and the Rust recording.
+fn hand_difference(csv: &Path, reference: &pulsr_master::Recording) -> Result<f64, String> {
+    let text =
+        std::fs::read_to_string(csv).map_err(|e| format!("cannot read {}: {e}", csv.display()))?;
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap_or_default().split(',').collect();
+    let mut max = 0.0f64;
+    let mut rows = 0;
+    let cols: Vec<(usize, Vec<f64>)> = ["arm.hand_x", "arm.hand_y"]
+        .iter()
+        .map(|n| {
+            let j = header
+                .iter()
+                .position(|h| h == n)
+                .ok_or_else(|| format!("{}: no column {n}", csv.display()))?;
+            let r = reference
+                .column(n)
+                .ok_or_else(|| format!("the Rust trace has no column {n}"))?;
+            Ok((j, r))
+        })
+        .collect::<Result<_, String>>()?;
+    for (i, line) in lines.enumerate() {
+        let fields: Vec<&str> = line.split(',').collect();
+        for (j, r) in &cols {
+            let x: f64 = fields
+                .get(*j)
+                .and_then(|f| f.parse().ok())
+                .ok_or_else(|| format!("{}: bad row {}", csv.display(), i + 2))?;
+            let y = r
+                .get(i)
+                .ok_or_else(|| format!("{}: more rows than the Rust trace", csv.display()))?;
+            max = max.max((x - y).abs());
+        }
+        rows += 1;
+    }
+    if rows != reference.len() {
+        return Err(format!(
+            "{}: {rows} rows, the Rust trace has {}",
+            csv.display(),
+            reference.len()
+        ));
+    }
+    Ok(max)
+}
+
+fn pass(ok: bool) -> &'static str {
+    if ok {
+        "met"
+    } else {
+        "NOT met"
+    }
+}
+
+pub fn execute(a: &BenchArgs) -> Result<(), String> {
+    if a.repeats == 0 {
+        return Err("--repeats must be at least 1".into());
+    }
+    if !(a.laps > 0.0 && a.laps <= 100.0) {
+        return Err(format!("--laps must be in (0, 100], got {}", a.laps));
+    }
+    let condition = Condition::parse(&a.condition)?;
+    if !setup::SUBJECTS.contains(&a.subject.as_str()) {
+        return Err(format!(
+            "unknown subject '{}': expected one of {}",
+            a.subject,
+            setup::SUBJECTS.join(", ")
+        ));
+    }
+    let fmu_dir = a.fmu_dir.clone().unwrap_or_else(trial::default_fmu_dir);
+    trial::check_fmu_dir(&fmu_dir)?;
+    let spec = TrialSpec {
+        condition,
+        subject: a.subject.clone(),
+        trial: 0,
+        seed: trial_seed(a.seed, &a.subject, 0),
+        laps: a.laps,
+    };
+    let fmus = Models::Fmus(fmu_dir.clone());
+    let desc_fmi = trial::system(&spec, &fmus);
+    let desc_inproc = trial::system(&spec, &Models::InProcess);
+    let simulated = desc_fmi.stop_time - desc_fmi.start_time;
+    let steps = (simulated / desc_fmi.step_size).round();
+
+    eprintln!("bench: Rust master over the FMUs ...");
+    let fmi = time_rust(&fmus, &desc_fmi, a.repeats)?;
+    eprintln!("bench: Rust master in-process ...");
+    let inproc = time_rust(&Models::InProcess, &desc_inproc, a.repeats)?;
+    eprintln!("bench: per-unit profile ...");
+    let (split_fmi, wall_prof_fmi) = profile(&fmus, &desc_fmi)?;
+    let (split_inproc, wall_prof_inproc) = profile(&Models::InProcess, &desc_inproc)?;
+
+    let mut fmpy: Option<(Timing, f64)> = None;
+    let mut fmpy_note = String::new();
+    if a.no_fmpy {
+        fmpy_note = "skipped (--no-fmpy)".into();
+    } else {
+        match fmpy_host(a) {
+            Ok((python, script)) => {
+                eprintln!("bench: fmpy master ...");
+                let mut loader = trial::loader(&fmus);
+                let mut sim = loader.build(&desc_fmi).map_err(|e| e.to_string())?;
+                sim.run().map_err(|e| e.to_string())?;
+                let reference = sim.into_recording();
+                fmpy = Some(time_fmpy(
+                    &python,
+                    &script,
+                    &desc_fmi,
+                    a.fmpy_repeats,
+                    &reference,
+                )?);
+            }
+            Err(why) => fmpy_note = format!("skipped: {why}"),
+        }
+    }
+
+    let experiment = if a.experiment {
+        eprintln!("bench: experiment paper (all cores) ...");
+        let tmp = TempDir::new("experiment")?;
+        let mut opts = PaperOptions::paper(tmp.0.clone(), fmu_dir.clone());
+        opts.progress = true;
+        let trials = opts.plan().len();
+        let start = Instant::now();
+        let run = pulsr_experiment::run_paper(&opts)?;
+        let total = start.elapsed().as_secs_f64();
+        if !run.failures.is_empty() {
+            for f in &run.failures {
+                eprintln!("{f}");
+            }
+        }
+        Some((
+            trials,
+            run.failures.len(),
+            run.wall_time_s,
+            total,
+            std::thread::available_parallelism().map_or(1, |n| n.get()),
+        ))
+    } else {
+        None
+    };
+
+    // Figures.
+    let rtf = |wall: f64| simulated / wall;
+    let ns = |wall: f64| wall * 1e9 / steps;
+    let overhead_pct = 100.0 * (fmi.wall_s - inproc.wall_s) / inproc.wall_s;
+    let speedup = fmpy.as_ref().map(|(t, _)| t.wall_s / fmi.wall_s);
+
+    println!(
+        "pulsr-sim bench: condition {}, subject {}, seed {} (trial seed {}), {} laps = {simulated} s simulated, step {} s ({steps} steps)",
+        condition.name(),
+        spec.subject,
+        a.seed,
+        spec.seed,
+        a.laps,
+        desc_fmi.step_size
+    );
+    println!(
+        "one thread; wall = initialization + stepping + termination, median of {} runs ({} for fmpy)\n",
+        a.repeats,
+        a.fmpy_repeats.max(1)
+    );
+    println!(
+        "{:<26} {:>10} {:>10} {:>14}",
+        "master", "wall (ms)", "ns/step", "real-time x"
+    );
+    let row = |name: &str, t: &Timing| {
+        println!(
+            "{name:<26} {:>10.2} {:>10.0} {:>14.0}",
+            t.wall_s * 1e3,
+            ns(t.wall_s),
+            rtf(t.wall_s)
+        )
+    };
+    row("Rust master + FMUs", &fmi);
+    row("Rust master, in-process", &inproc);
+    match &fmpy {
+        Some((t, _)) => row("fmpy master + FMUs", t),
+        None => println!("{:<26} {fmpy_note}", "fmpy master + FMUs"),
+    }
+    println!();
+    println!(
+        "real-time factor through FMI  {:>9.0}x   (target >= {TARGET_RTF:.0}x: {})",
+        rtf(fmi.wall_s),
+        pass(rtf(fmi.wall_s) >= TARGET_RTF)
+    );
+    println!(
+        "FMI overhead vs in-process    {overhead_pct:>9.2} %  (target < {TARGET_OVERHEAD_PCT} %: {})",
+        pass(overhead_pct < TARGET_OVERHEAD_PCT)
+    );
+    if let Some((_, diff)) = &fmpy {
+        let s = speedup.unwrap_or(0.0);
+        println!(
+            "speed-up over the fmpy master {s:>9.1}x   (target >= {TARGET_SPEEDUP:.0}x: {})",
+            pass(s >= TARGET_SPEEDUP)
+        );
+        println!("fmpy vs Rust hand trajectory: max |difference| {diff:e} m");
+    }
+
+    println!("\nper-unit do_step time (one profiled run each; ns per step, share of that run's wall):");
+    println!(
+        "{:<14} {:>12} {:>7}   {:>12} {:>7}",
+        "unit", "FMI", "share", "in-process", "share"
+    );
+    let split_row = |name: &str, f: f64, i: f64| {
+        println!(
+            "{name:<14} {:>12.0} {:>6.1}%   {:>12.0} {:>6.1}%",
+            ns(f),
+            100.0 * f / wall_prof_fmi,
+            ns(i),
+            100.0 * i / wall_prof_inproc
+        )
+    };
+    for ((n, f), (_, i)) in split_fmi.iter().zip(&split_inproc) {
+        split_row(n, *f, *i);
+    }
+    let sum_f: f64 = split_fmi.iter().map(|(_, s)| s).sum();
+    let sum_i: f64 = split_inproc.iter().map(|(_, s)| s).sum();
+    split_row(
+        "master+get/set",
+        wall_prof_fmi - sum_f,
+        wall_prof_inproc - sum_i,
+    );
+    split_row("total", wall_prof_fmi, wall_prof_inproc);
+
+    if let Some((trials, failed, wall, total, jobs)) = experiment {
+        println!(
+            "\nexperiment paper: {trials} trials ({failed} failed) on {jobs} threads: {wall:.2} s for the trials, {total:.2} s with metrics, figures and report"
+        );
+    }
+
+    if let Some(path) = &a.json {
+        let split = |s: &[(String, f64)], wall: f64| {
+            let mut m = serde_json::Map::new();
+            for (n, t) in s {
+                m.insert(n.clone(), json!({"s": t, "ns_per_step": ns(*t)}));
+            }
+            let sum: f64 = s.iter().map(|(_, t)| t).sum();
+            m.insert(
+                "master_and_get_set".into(),
+                json!({"s": wall - sum, "ns_per_step": ns(wall - sum)}),
+            );
+            m.insert("wall_s".into(), json!(wall));
+            Value::Object(m)
+        };
+        let timing = |t: &Timing| {
+            json!({
+                "wall_time_s": t.wall_s,
+                "runs_s": t.runs_s,
+                "ns_per_step": ns(t.wall_s),
+                "real_time_factor": rtf(t.wall_s),
+            })
+        };
+        let v = json!({
+            "trial": {
+                "condition": condition.name(),
+                "subject": spec.subject,
+                "master_seed": a.seed,
+                "seed": spec.seed,
+                "laps": a.laps,
+                "simulated_s": simulated,
+                "step_size_s": desc_fmi.step_size,
+                "steps": steps,
+            },
+            "fmi": timing(&fmi),
+            "in_process": timing(&inproc),
+            "fmpy": match &fmpy {
+                Some((t, d)) => {
+                    let mut v = timing(t);
+                    v["max_hand_difference_m"] = json!(d);
+                    v
+                }
+                None => json!({"skipped": fmpy_note}),
+            },
+            "fmi_overhead_pct": overhead_pct,
+            "speedup_vs_fmpy": speedup,
+            "targets": {
+                "real_time_factor": TARGET_RTF,
+                "fmi_overhead_pct": TARGET_OVERHEAD_PCT,
+                "speedup_vs_fmpy": TARGET_SPEEDUP,
+            },
+            "unit_do_step": {
+                "fmi": split(&split_fmi, wall_prof_fmi),
+                "in_process": split(&split_inproc, wall_prof_inproc),
+            },
+            "experiment_paper": experiment.map(|(trials, failed, wall, total, jobs)| json!({
+                "trials": trials,
+                "failed": failed,
+                "jobs": jobs,
+                "trials_wall_s": wall,
+                "total_wall_s": total,
+            })),
+        });
+        let text = serde_json::to_string_pretty(&v).map_err(|e| e.to_string())?;
+        std::fs::write(path, text + "\n")
+            .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+        println!("\nwrote {}", path.display());
+    }
+    Ok(())
+}
