@@ -40,7 +40,9 @@ fn fmpy_master_reproduces_the_rust_masters_hand_trajectory() {
     let desc = trial::system(&spec, &models);
 
     // Rust master through FMI.
-    let mut sim = trial::loader(&models).build(&desc).expect("the trial builds");
+    let mut sim = trial::loader(&models)
+        .build(&desc)
+        .expect("the trial builds");
     sim.run().expect("the trial runs");
     let rust = sim.into_recording();
 
@@ -69,7 +71,11 @@ fn fmpy_master_reproduces_the_rust_masters_hand_trajectory() {
     assert_eq!(header[0], "time");
     assert_eq!(&header[1..], rust.names(), "recorded columns differ");
     assert_eq!(rows.len(), rust.len(), "recorded row counts differ");
-    assert_eq!(rows.len(), 5001, "1 lap of 5 s at 1 ms plus the initial row");
+    assert_eq!(
+        rows.len(),
+        5001,
+        "1 lap of 5 s at 1 ms plus the initial row"
+    );
     for (i, row) in rows.iter().enumerate() {
         assert_eq!(
             row[0].to_bits(),

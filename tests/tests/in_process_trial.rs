@@ -10,7 +10,9 @@ use pulsr_master::Recording;
 
 fn run(models: &Models, laps: f64) -> Recording {
     let desc = trial::system(&common::trial(laps), models);
-    let mut sim = trial::loader(models).build(&desc).expect("the trial builds");
+    let mut sim = trial::loader(models)
+        .build(&desc)
+        .expect("the trial builds");
     sim.run().expect("the trial runs");
     sim.into_recording()
 }

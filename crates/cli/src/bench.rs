@@ -32,9 +32,9 @@ pub struct BenchArgs {
     /// Master seed; the trial is trial 0 of this seed, as in `experiment paper`.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
-    /// Timed runs per Rust configuration (the median is reported; one untimed warm-up run
-    /// comes first).
-    #[arg(long, default_value_t = 5)]
+    /// Timed runs per Rust configuration, FMI and in-process alternating (the median is
+    /// reported, and the fastest; one untimed warm-up run of each comes first).
+    #[arg(long, default_value_t = 15)]
     pub repeats: usize,
     /// Timed runs of the fmpy master (the median is reported).
     #[arg(long, default_value_t = 3)]
@@ -60,6 +60,10 @@ pub struct BenchArgs {
     /// Write every figure as JSON to this file.
     #[arg(long, value_name = "FILE")]
     pub json: Option<PathBuf>,
+    /// Also write the benchmarked trial's system description (over the FMUs) to this file,
+    /// for `pulsr-sim run --system` or `scripts/fmpy_master.py --system`.
+    #[arg(long, value_name = "FILE")]
+    pub dump_system: Option<PathBuf>,
 }
 
 /// Median of a non-empty sample.
@@ -77,6 +81,8 @@ fn median(mut v: Vec<f64>) -> f64 {
 struct Timing {
     /// Median wall time of initialization + stepping + termination (s).
     wall_s: f64,
+    /// Fastest run (s): the least disturbed by other processes.
+    min_s: f64,
     runs_s: Vec<f64>,
 }
 
@@ -84,6 +90,7 @@ impl Timing {
     fn new(runs_s: Vec<f64>) -> Self {
         Timing {
             wall_s: median(runs_s.clone()),
+            min_s: runs_s.iter().copied().fold(f64::INFINITY, f64::min),
             runs_s,
         }
     }
@@ -94,25 +101,42 @@ fn run_once(loader: &mut Loader, desc: &SystemDescription) -> Result<RunSummary,
     sim.run().map_err(|e| e.to_string())
 }
 
-/// Warm-up run (also unpacks and loads the FMUs), then `repeats` timed runs.
-fn time_rust(models: &Models, desc: &SystemDescription, repeats: usize) -> Result<Timing, String> {
-    let mut loader = trial::loader(models);
-    run_once(&mut loader, desc)?;
-    let mut runs = Vec::with_capacity(repeats);
+/// Times the trial through the FMUs and in-process, alternating the two so that both see
+/// the same disturbances on a shared machine: one untimed warm-up run each (which also
+/// unpacks and loads the FMUs), then `repeats` timed pairs.
+fn time_rust(
+    fmus: &Models,
+    desc_fmi: &SystemDescription,
+    desc_inproc: &SystemDescription,
+    repeats: usize,
+) -> Result<(Timing, Timing), String> {
+    let mut lf = trial::loader(fmus);
+    let mut li = trial::loader(&Models::InProcess);
+    run_once(&mut lf, desc_fmi)?;
+    run_once(&mut li, desc_inproc)?;
+    let (mut f, mut i) = (Vec::with_capacity(repeats), Vec::with_capacity(repeats));
     for _ in 0..repeats {
-        runs.push(run_once(&mut loader, desc)?.wall_time_s);
+        f.push(run_once(&mut lf, desc_fmi)?.wall_time_s);
+        i.push(run_once(&mut li, desc_inproc)?.wall_time_s);
     }
-    Ok(Timing::new(runs))
+    Ok((Timing::new(f), Timing::new(i)))
 }
 
-/// Per-unit do_step time of one profiled run: (unit, seconds) in the algorithm's order,
+/// Per-unit do_step time of the fastest of three profiled runs: (unit, seconds) in the algorithm's order,
 /// and the run's wall time.
 fn profile(models: &Models, desc: &SystemDescription) -> Result<(Vec<(String, f64)>, f64), String> {
     let mut desc = desc.clone();
     desc.profile_units = true;
     let mut loader = trial::loader(models);
     run_once(&mut loader, &desc)?; // warm-up
-    let s = run_once(&mut loader, &desc)?;
+                                   // The least disturbed of three runs.
+    let mut s = run_once(&mut loader, &desc)?;
+    for _ in 0..2 {
+        let t = run_once(&mut loader, &desc)?;
+        if t.wall_time_s < s.wall_time_s {
+            s = t;
+        }
+    }
     let units = s.unit_do_step_s.unwrap_or_default();
     let split = s
         .order
@@ -131,10 +155,8 @@ impl TempDir {
             .duration_since(std::time::UNIX_EPOCH)
             .map(|d| d.subsec_nanos())
             .unwrap_or(0);
-        let p = std::env::temp_dir().join(format!(
-            "pulsr-bench-{what}-{}-{nanos}",
-            std::process::id()
-        ));
+        let p =
+            std::env::temp_dir().join(format!("pulsr-bench-{what}-{}-{nanos}", std::process::id()));
         std::fs::create_dir_all(&p)
             .map_err(|e| format!("cannot create temporary directory {}: {e}", p.display()))?;
         Ok(TempDir(p))
@@ -233,8 +255,8 @@ fn time_fmpy(
         }
         let text = std::fs::read_to_string(&sum)
             .map_err(|e| format!("cannot read {}: {e}", sum.display()))?;
-        let v: Value = serde_json::from_str(&text)
-            .map_err(|e| format!("{}: not JSON: {e}", sum.display()))?;
+        let v: Value =
+            serde_json::from_str(&text).map_err(|e| format!("{}: not JSON: {e}", sum.display()))?;
         let wall = v["wall_time_s"]
             .as_f64()
             .ok_or_else(|| format!("{}: no wall_time_s", sum.display()))?;
@@ -314,26 +336,31 @@ pub fn execute(a: &BenchArgs) -> Result<(), String> {
     }
     let fmu_dir = a.fmu_dir.clone().unwrap_or_else(trial::default_fmu_dir);
     trial::check_fmu_dir(&fmu_dir)?;
+    // Absolute, so that a dumped system description works from anywhere.
+    let fmu_dir = std::fs::canonicalize(&fmu_dir).unwrap_or(fmu_dir);
     let spec = TrialSpec {
         condition,
         subject: a.subject.clone(),
         trial: 0,
         seed: trial_seed(a.seed, &a.subject, 0),
         laps: a.laps,
+        controller: None,
     };
     let fmus = Models::Fmus(fmu_dir.clone());
     let desc_fmi = trial::system(&spec, &fmus);
     let desc_inproc = trial::system(&spec, &Models::InProcess);
+    if let Some(path) = &a.dump_system {
+        std::fs::write(path, desc_fmi.to_json() + "\n")
+            .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+    }
     let simulated = desc_fmi.stop_time - desc_fmi.start_time;
     let steps = (simulated / desc_fmi.step_size).round();
 
-    eprintln!("bench: Rust master over the FMUs ...");
-    let fmi = time_rust(&fmus, &desc_fmi, a.repeats)?;
-    eprintln!("bench: Rust master in-process ...");
-    let inproc = time_rust(&Models::InProcess, &desc_inproc, a.repeats)?;
+    eprintln!("bench: Rust master over the FMUs and in-process ...");
+    let (fmi, inproc) = time_rust(&fmus, &desc_fmi, &desc_inproc, a.repeats)?;
     eprintln!("bench: per-unit profile ...");
-    let (split_fmi, wall_prof_fmi) = profile(&fmus, &desc_fmi)?;
     let (split_inproc, wall_prof_inproc) = profile(&Models::InProcess, &desc_inproc)?;
+    let (split_fmi, wall_prof_fmi) = profile(&fmus, &desc_fmi)?;
 
     let mut fmpy: Option<(Timing, f64)> = None;
     let mut fmpy_note = String::new();
@@ -388,6 +415,7 @@ pub fn execute(a: &BenchArgs) -> Result<(), String> {
     let rtf = |wall: f64| simulated / wall;
     let ns = |wall: f64| wall * 1e9 / steps;
     let overhead_pct = 100.0 * (fmi.wall_s - inproc.wall_s) / inproc.wall_s;
+    let overhead_best_pct = 100.0 * (fmi.min_s - inproc.min_s) / inproc.min_s;
     let speedup = fmpy.as_ref().map(|(t, _)| t.wall_s / fmi.wall_s);
 
     println!(
@@ -400,20 +428,22 @@ pub fn execute(a: &BenchArgs) -> Result<(), String> {
         desc_fmi.step_size
     );
     println!(
-        "one thread; wall = initialization + stepping + termination, median of {} runs ({} for fmpy)\n",
+        "one thread; wall = initialization + stepping + termination, median of {} runs ({} for fmpy); figures below from the medians\n",
         a.repeats,
         a.fmpy_repeats.max(1)
     );
     println!(
-        "{:<26} {:>10} {:>10} {:>14}",
-        "master", "wall (ms)", "ns/step", "real-time x"
+        "{:<26} {:>10} {:>10} {:>12} {:>10} {:>12}",
+        "master", "wall (ms)", "ns/step", "real-time x", "best (ms)", "best RT x"
     );
     let row = |name: &str, t: &Timing| {
         println!(
-            "{name:<26} {:>10.2} {:>10.0} {:>14.0}",
+            "{name:<26} {:>10.2} {:>10.0} {:>12.0} {:>10.2} {:>12.0}",
             t.wall_s * 1e3,
             ns(t.wall_s),
-            rtf(t.wall_s)
+            rtf(t.wall_s),
+            t.min_s * 1e3,
+            rtf(t.min_s)
         )
     };
     row("Rust master + FMUs", &fmi);
@@ -432,6 +462,7 @@ pub fn execute(a: &BenchArgs) -> Result<(), String> {
         "FMI overhead vs in-process    {overhead_pct:>9.2} %  (target < {TARGET_OVERHEAD_PCT} %: {})",
         pass(overhead_pct < TARGET_OVERHEAD_PCT)
     );
+    println!("FMI overhead, fastest runs    {overhead_best_pct:>9.2} %");
     if let Some((_, diff)) = &fmpy {
         let s = speedup.unwrap_or(0.0);
         println!(
@@ -441,7 +472,9 @@ pub fn execute(a: &BenchArgs) -> Result<(), String> {
         println!("fmpy vs Rust hand trajectory: max |difference| {diff:e} m");
     }
 
-    println!("\nper-unit do_step time (one profiled run each; ns per step, share of that run's wall):");
+    println!(
+        "\nper-unit do_step time (fastest of 3 profiled runs each; ns per step, share of that run's wall):"
+    );
     println!(
         "{:<14} {:>12} {:>7}   {:>12} {:>7}",
         "unit", "FMI", "share", "in-process", "share"
@@ -490,6 +523,7 @@ pub fn execute(a: &BenchArgs) -> Result<(), String> {
         let timing = |t: &Timing| {
             json!({
                 "wall_time_s": t.wall_s,
+                "min_wall_time_s": t.min_s,
                 "runs_s": t.runs_s,
                 "ns_per_step": ns(t.wall_s),
                 "real_time_factor": rtf(t.wall_s),
@@ -517,6 +551,7 @@ pub fn execute(a: &BenchArgs) -> Result<(), String> {
                 None => json!({"skipped": fmpy_note}),
             },
             "fmi_overhead_pct": overhead_pct,
+            "fmi_overhead_best_runs_pct": overhead_best_pct,
             "speedup_vs_fmpy": speedup,
             "targets": {
                 "real_time_factor": TARGET_RTF,

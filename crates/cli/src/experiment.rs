@@ -1,7 +1,11 @@
-//! `pulsr-sim experiment`: the paper's experiments.
+//! `pulsr-sim experiment`: the paper's experiment and the controller comparison.
 
 use clap::{Args, Subcommand};
-use pulsr_experiment::{run_paper, Condition, Models, PaperOptions};
+use pulsr_experiment::runner::TrialFailure;
+use pulsr_experiment::{
+    run_controllers, run_paper, Condition, ControllerChoice, ControllersOptions, Models,
+    PaperOptions,
+};
 use std::path::PathBuf;
 
 #[derive(Debug, Args)]
@@ -17,6 +21,49 @@ pub enum Which {
     /// over trajectory.fmu, arm.fmu and pulsr.fmu (Gauss-Seidel, arm first). Writes
     /// trials.csv, signatures.csv, traces/, anova.json, figures/ and report.md into --out.
     Paper(PaperArgs),
+    /// The controller comparison: every controller against every virtual subject on the
+    /// paper's ellipse with the paper's robot, ten trials each by default. Writes
+    /// trials.csv (the paper's columns plus controller), traces/, figures/ and report.md
+    /// (tables, figures and which controller suits which impairment) into --out.
+    Controllers(ControllersArgs),
+}
+
+#[derive(Debug, Args)]
+pub struct ControllersArgs {
+    /// Output directory (created if missing).
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+    /// Controllers to compare (comma-separated): built-in laws (fml, impedance, tc, at,
+    /// admittance, aan, path, pd) and/or controller FMUs (PATH.fmu, wired with pulsr.fmu in
+    /// external mode). Default: fml, impedance, admittance, aan, path, pd.
+    #[arg(long, value_delimiter = ',', value_name = "NAME|PATH.fmu,...")]
+    pub controllers: Vec<String>,
+    /// Master seed: every trial's seed derives from it, the subject and the trial number.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Worker threads; 0 uses all cores. Results are identical for any number of jobs.
+    #[arg(long, default_value_t = 0)]
+    pub jobs: usize,
+    /// Trials per subject and controller.
+    #[arg(long, default_value_t = 10)]
+    pub trials: u32,
+    /// Subjects to run (comma-separated). Default: all seven.
+    #[arg(long, value_delimiter = ',')]
+    pub subjects: Vec<String>,
+    /// Revolutions of the ellipse per trial (5 s each).
+    #[arg(long, default_value_t = pulsr_experiment::setup::LAPS)]
+    pub laps: f64,
+    /// Directory holding trajectory.fmu, arm.fmu and pulsr.fmu (from scripts/build-fmus).
+    /// Default: $CARGO_TARGET_DIR/fmus or target/fmus.
+    #[arg(long, value_name = "DIR")]
+    pub fmu_dir: Option<PathBuf>,
+    /// Run the models in-process (no FMI) instead of through the FMUs; a controller FMU
+    /// without an in-process twin still runs through FMI.
+    #[arg(long)]
+    pub in_process: bool,
+    /// Hide the progress bar.
+    #[arg(long)]
+    pub quiet: bool,
 }
 
 #[derive(Debug, Args)]
@@ -53,11 +100,17 @@ pub struct PaperArgs {
     /// Hide the progress bar.
     #[arg(long)]
     pub quiet: bool,
+    /// Run every condition with this controller instead of its own impedance mode: a
+    /// built-in law (fml, impedance, tc, at, admittance, aan, path, pd) or a controller FMU
+    /// (PATH.fmu) with pulsr.fmu in external mode. trials.csv then has a controller column.
+    #[arg(long, value_name = "NAME|PATH.fmu")]
+    pub controller: Option<String>,
 }
 
 pub fn execute(args: &ExperimentArgs) -> Result<(), String> {
     match &args.which {
         Which::Paper(a) => paper(a),
+        Which::Controllers(a) => controllers(a),
     }
 }
 
@@ -85,23 +138,71 @@ fn paper(a: &PaperArgs) -> Result<(), String> {
             .map(|c| Condition::parse(c))
             .collect::<Result<_, _>>()?;
     }
+    if let Some(c) = &a.controller {
+        opts.controller = Some(ControllerChoice::parse(c)?);
+    }
     let run = run_paper(&opts)?;
-    let n = run.outcomes.len() + run.failures.len();
-    eprintln!(
-        "{} of {n} trials done in {:.1} s; report: {}",
+    finish(
         run.outcomes.len(),
+        &run.failures,
         run.wall_time_s,
-        opts.out.join("report.md").display()
+        &opts.out,
+    )
+}
+
+fn controllers(a: &ControllersArgs) -> Result<(), String> {
+    let fmu_dir = a
+        .fmu_dir
+        .clone()
+        .unwrap_or_else(pulsr_experiment::trial::default_fmu_dir);
+    let mut opts = ControllersOptions::full(a.out.clone(), fmu_dir);
+    opts.seed = a.seed;
+    opts.jobs = a.jobs;
+    opts.trials = a.trials;
+    opts.laps = a.laps;
+    opts.progress = !a.quiet;
+    if a.in_process {
+        opts.models = Models::InProcess;
+    }
+    if !a.subjects.is_empty() {
+        opts.subjects = a.subjects.clone();
+    }
+    if !a.controllers.is_empty() {
+        opts.controllers = a
+            .controllers
+            .iter()
+            .map(|c| ControllerChoice::parse(c))
+            .collect::<Result<_, _>>()?;
+    }
+    let run = run_controllers(&opts)?;
+    finish(
+        run.outcomes.len(),
+        &run.failures,
+        run.wall_time_s,
+        &opts.out,
+    )
+}
+
+fn finish(
+    done: usize,
+    failures: &[TrialFailure],
+    wall_time_s: f64,
+    out: &std::path::Path,
+) -> Result<(), String> {
+    let n = done + failures.len();
+    eprintln!(
+        "{done} of {n} trials done in {wall_time_s:.1} s; report: {}",
+        out.join("report.md").display()
     );
-    if run.failures.is_empty() {
+    if failures.is_empty() {
         Ok(())
     } else {
-        for f in &run.failures {
+        for f in failures {
             eprintln!("{f}");
         }
         Err(format!(
             "{} of {n} trials failed (listed above and in the report); the other results were written",
-            run.failures.len()
+            failures.len()
         ))
     }
 }

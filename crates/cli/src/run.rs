@@ -1,6 +1,9 @@
 //! `pulsr-sim run`: one system, results to CSV and a JSON summary.
 
 use clap::Args;
+use pulsr_experiment::controller::{
+    apply_controller, inspect_controller, ControllerChoice, CONTROLLER_INSTANCE,
+};
 use pulsr_master::{Backend, FmuOptions, Loader, MasterError, SystemDescription};
 use std::path::PathBuf;
 
@@ -39,6 +42,24 @@ pub struct RunArgs {
     #[arg(long, value_name = "SECONDS")]
     pub stop_time: Option<f64>,
 
+    /// Put this controller in charge of the robot instance (see --robot)
+    ///
+    /// NAME: a law built into pulsr.fmu (fml, impedance = tc, at, admittance, aan, path,
+    /// pd), set as the robot's controller_mode; for aan and path the robot's path_*
+    /// parameters are set from the ellipse parameters (centre_x, centre_y, semi_major,
+    /// eccentricity, orientation) of the instance feeding the robot's target_x, when given.
+    /// PATH.fmu: a controller FMU with the interface of docs/controller-interface.md, added
+    /// as instance "controller" with the robot in external mode: the robot's encoder,
+    /// velocity and force outputs and the robot's reference connections feed it, its
+    /// tau1_cmd, tau2_cmd (and fes) drive the robot, and it steps just before the robot.
+    /// A controller FMU lacking a required variable is an error listing what is missing.
+    #[arg(long, value_name = "NAME|PATH.fmu")]
+    pub controller: Option<String>,
+
+    /// The robot instance --controller applies to (an instance of pulsr.fmu).
+    #[arg(long, value_name = "INSTANCE", default_value = "pulsr")]
+    pub robot: String,
+
     /// Turn FMU debug logging on and print every FMU message to stderr.
     #[arg(long)]
     pub fmu_log: bool,
@@ -71,6 +92,26 @@ pub fn execute(args: &RunArgs) -> Result<(), MasterError> {
             logging: args.fmu_log,
             ..FmuOptions::default()
         });
+    if let Some(text) = &args.controller {
+        let choice = ControllerChoice::parse(text).map_err(MasterError::Config)?;
+        let fit = match &choice {
+            ControllerChoice::Fmu(path) => {
+                Some(inspect_controller(&mut loader, path).map_err(MasterError::Config)?)
+            }
+            ControllerChoice::Builtin(_) => None,
+        };
+        let twins = crate::registry::models();
+        apply_controller(
+            &mut desc,
+            &args.robot,
+            &choice,
+            fit.as_ref(),
+            args.in_process.then_some(&twins),
+        )
+        .map_err(MasterError::Config)?;
+        // A controller FMU without an in-process twin runs through FMI.
+        loader = loader.instance_backend(CONTROLLER_INSTANCE, Backend::Fmi);
+    }
     for name in &args.in_process_instance {
         if !desc.fmus.iter().any(|u| &u.name == name) {
             return Err(MasterError::Config(format!(

@@ -2,12 +2,17 @@
 //! over the packaged FMUs or in-process: trial systems, a parallel deterministic runner,
 //! metrics, statistics, figures and the report.
 
+pub mod comparison;
+pub mod controller;
 pub mod paper;
+pub mod python_host;
 pub mod runner;
 pub mod setup;
 pub mod trial;
 pub mod write;
 
+pub use comparison::{run_controllers, ControllersOptions, ControllersRun};
+pub use controller::ControllerChoice;
 pub use paper::{run_paper, PaperOptions, PaperRun};
 pub use setup::Condition;
 pub use trial::{Models, TrialSpec};

@@ -2,6 +2,7 @@
 //! seven subjects, and everything it writes (trials.csv, traces/, anova.json, figures/,
 //! report.md).
 
+use crate::controller::ControllerChoice;
 use crate::runner::{run_plan, TrialFailure};
 use crate::setup::{self, trial_seed, Condition};
 use crate::trial::{Models, Signature, TrialOutcome, TrialSpec};
@@ -30,6 +31,8 @@ pub struct PaperOptions {
     pub models: Models,
     /// Show a progress bar.
     pub progress: bool,
+    /// Overrides the conditions' controller (`None`: each condition's impedance mode).
+    pub controller: Option<ControllerChoice>,
 }
 
 impl PaperOptions {
@@ -45,6 +48,7 @@ impl PaperOptions {
             laps: setup::LAPS,
             models: Models::Fmus(fmu_dir),
             progress: false,
+            controller: None,
         }
     }
 
@@ -67,6 +71,10 @@ impl PaperOptions {
         if let Models::Fmus(dir) = &self.models {
             crate::trial::check_fmu_dir(dir)?;
         }
+        if let Some(ControllerChoice::Fmu(p)) = &self.controller {
+            // Load it and check its interface once, before any trial runs.
+            crate::controller::inspect_controller(&mut crate::trial::loader(&self.models), p)?;
+        }
         Ok(())
     }
 
@@ -82,6 +90,7 @@ impl PaperOptions {
                         trial,
                         seed: trial_seed(self.seed, subject, trial),
                         laps: self.laps,
+                        controller: self.controller.clone(),
                     });
                 }
             }

@@ -17,8 +17,13 @@ impl std::fmt::Display for TrialFailure {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         write!(
             f,
-            "trial failed: condition {}, subject {}, trial {}, seed {}: {}",
+            "trial failed: condition {}{}, subject {}, trial {}, seed {}: {}",
             self.spec.condition.name(),
+            self.spec
+                .controller
+                .as_ref()
+                .map(|c| format!(", controller {}", c.label()))
+                .unwrap_or_default(),
             self.spec.subject,
             self.spec.trial,
             self.spec.seed,

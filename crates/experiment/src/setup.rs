@@ -145,6 +145,8 @@ mod tests {
         for c in Condition::ALL {
             assert_eq!(Condition::parse(c.name()), Ok(c));
         }
-        assert!(Condition::parse("tcc").unwrap_err().contains("tc-long-links"));
+        assert!(Condition::parse("tcc")
+            .unwrap_err()
+            .contains("tc-long-links"));
     }
 }

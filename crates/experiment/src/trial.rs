@@ -1,10 +1,14 @@
-//! One trial: the co-simulated system of trajectory, virtual human and robot, run with the
-//! Gauss-Seidel predictor-corrector (arm first, robot corrects), and its metrics.
+//! One trial: the co-simulated system of trajectory, virtual human and robot (and a controller
+//! FMU when one is chosen), run with the Gauss-Seidel predictor-corrector (arm first, robot
+//! corrects), and its metrics.
 
+use crate::controller::{
+    apply_controller, inspect_controller, ControllerChoice, ControllerFit, CONTROLLER_INSTANCE,
+};
 use crate::setup::{self, Condition};
 use pulsr_analysis::metrics::{
-    force_stats, path_deviation, peak_motor_torque, robot_work, sparc_from_velocity, tracking_rmse,
-    ldlj, PathIndex, PlanarSeries, Polyline, SparcParams,
+    force_stats, ldlj, path_deviation, peak_motor_torque, robot_work, sparc_from_velocity,
+    tracking_rmse, PathIndex, PlanarSeries, Polyline, SparcParams,
 };
 use pulsr_analysis::report::TrialRecord;
 use pulsr_master::{
@@ -33,6 +37,8 @@ pub struct TrialSpec {
     pub seed: u64,
     /// Revolutions of the ellipse.
     pub laps: f64,
+    /// The controller; `None`: the condition's own impedance mode (the paper's experiment).
+    pub controller: Option<ControllerChoice>,
 }
 
 /// Variables recorded in every trial, in trace-column order.
@@ -56,12 +62,20 @@ pub const RECORDED: [&str; 17] = [
     "arm.shortfall_elbow",
 ];
 
-/// The in-process twins of the three FMUs.
+/// The in-process twins of the three FMUs and of the five standalone controller FMUs
+/// (`controller_impedance`, `controller_admittance`, `controller_aan`, `controller_path`,
+/// `controller_pd`).
 pub fn registry() -> ModelRegistry {
+    use pulsr_fmu_models::controller as c;
     ModelRegistry::new()
         .with::<pulsr_fmu_models::trajectory::TrajectoryFmu>()
         .with::<pulsr_fmu_models::arm::ArmFmu>()
         .with::<pulsr_fmu_models::pulsr::PulsrFmu>()
+        .with::<c::ImpedanceControllerFmu>()
+        .with::<c::AdmittanceControllerFmu>()
+        .with::<c::AanControllerFmu>()
+        .with::<c::PathControllerFmu>()
+        .with::<c::PdControllerFmu>()
 }
 
 fn unit(name: &str, models: &Models) -> UnitSpec {
@@ -71,8 +85,44 @@ fn unit(name: &str, models: &Models) -> UnitSpec {
     }
 }
 
-/// The system description of one trial. Instance names equal the model identifiers.
+/// The system description of one trial with a built-in controller (instance names equal the
+/// model identifiers). A controller FMU is wired by [`system_with`], which needs its
+/// [`ControllerFit`]; here it is assumed to have the whole interface (as the built-in
+/// controller FMUs do) and no parameters.
 pub fn system(spec: &TrialSpec, models: &Models) -> SystemDescription {
+    let fit = match &spec.controller {
+        Some(ControllerChoice::Fmu(path)) => Some(ControllerFit {
+            path: path.clone(),
+            model_identifier: String::new(),
+            has_fes: true,
+            has_force_z: true,
+            parameters: Default::default(),
+        }),
+        _ => None,
+    };
+    // The only error of apply_controller here would be a missing pulsr instance.
+    system_with(spec, models, fit.as_ref()).unwrap_or_else(|_| paper_system(spec, models))
+}
+
+/// The system description of one trial, the controller FMU (if any) wired as `fit` says.
+/// With in-process models, a controller FMU whose modelIdentifier has a registered twin runs
+/// in-process; others run through FMI (the [`loader`] says so for instance `controller`).
+pub fn system_with(
+    spec: &TrialSpec,
+    models: &Models,
+    fit: Option<&ControllerFit>,
+) -> Result<SystemDescription, String> {
+    let mut desc = paper_system(spec, models);
+    if let Some(choice) = &spec.controller {
+        let twins = registry();
+        let twins = matches!(models, Models::InProcess).then_some(&twins);
+        apply_controller(&mut desc, "pulsr", choice, fit, twins)?;
+    }
+    Ok(desc)
+}
+
+/// The paper's three-unit system of `spec`'s condition.
+fn paper_system(spec: &TrialSpec, models: &Models) -> SystemDescription {
     let [l1, l2, l3, l4] = spec.condition.links();
     let stop = setup::PERIOD * spec.laps;
     let seed = spec.seed as i32;
@@ -104,8 +154,14 @@ pub fn system(spec: &TrialSpec, models: &Models) -> SystemDescription {
         .unit(pulsr);
     for v in ["x", "y", "vx", "vy", "ax", "ay"] {
         desc = desc
-            .connect(&format!("trajectory.target_{v}"), &format!("arm.target_{v}"))
-            .connect(&format!("trajectory.target_{v}"), &format!("pulsr.target_{v}"));
+            .connect(
+                &format!("trajectory.target_{v}"),
+                &format!("arm.target_{v}"),
+            )
+            .connect(
+                &format!("trajectory.target_{v}"),
+                &format!("pulsr.target_{v}"),
+            );
     }
     for v in ["x", "y", "vx", "vy"] {
         desc = desc.connect(&format!("arm.hand_{v}"), &format!("pulsr.hand_{v}"));
@@ -127,7 +183,12 @@ pub fn loader(models: &Models) -> Loader {
         Models::Fmus(_) => Backend::Fmi,
         Models::InProcess => Backend::InProcess,
     };
-    Loader::new().with_registry(registry()).backend(backend)
+    // A controller FMU without an in-process twin runs through FMI even with in-process
+    // models (system_with names twins by model identifier, without a path).
+    Loader::new()
+        .with_registry(registry())
+        .backend(backend)
+        .instance_backend(CONTROLLER_INSTANCE, Backend::Fmi)
 }
 
 /// What one trial produced.
@@ -147,7 +208,11 @@ pub fn run_trial(
     loader: &mut Loader,
     path: &PathIndex,
 ) -> Result<TrialOutcome, String> {
-    let desc = system(spec, models);
+    let fit = match &spec.controller {
+        Some(ControllerChoice::Fmu(path)) => Some(inspect_controller(loader, path)?),
+        _ => None,
+    };
+    let desc = system_with(spec, models, fit.as_ref())?;
     let mut sim = loader.build(&desc).map_err(|e| e.to_string())?;
     let summary = sim.run().map_err(|e| e.to_string())?;
     let trace = sim.into_recording();
@@ -168,8 +233,8 @@ pub fn planned_path() -> Result<PathIndex, String> {
         .map_err(|e| e.to_string())?;
     let n = 2000;
     let period = path.period();
-    let poly = Polyline::from_fn(n, true, |u| path.sample(u * period).pos)
-        .map_err(|e| e.to_string())?;
+    let poly =
+        Polyline::from_fn(n, true, |u| path.sample(u * period).pos).map_err(|e| e.to_string())?;
     Ok(PathIndex::new(poly))
 }
 
@@ -180,7 +245,11 @@ fn column(trace: &Recording, name: &str) -> Result<Vec<f64>, String> {
 }
 
 /// The trial's row of metrics from its trace.
-pub fn metrics(spec: &TrialSpec, trace: &Recording, path: &PathIndex) -> Result<TrialRecord, String> {
+pub fn metrics(
+    spec: &TrialSpec,
+    trace: &Recording,
+    path: &PathIndex,
+) -> Result<TrialRecord, String> {
     let e = |x: pulsr_analysis::AnalysisError| x.to_string();
     let time: Vec<f64> = trace.times().collect();
     let c = |n: &str| column(trace, n);
@@ -215,7 +284,7 @@ pub fn metrics(spec: &TrialSpec, trace: &Recording, path: &PathIndex) -> Result<
         robot_work_resist_j: work.resistive_j,
         peak_motor_torque_nm: peak_motor_torque(&t1, &t2).map_err(e)?,
         sim_time_s: time.last().copied().unwrap_or(0.0) - time.first().copied().unwrap_or(0.0),
-        controller: None,
+        controller: spec.controller.as_ref().map(ControllerChoice::label),
     })
 }
 
@@ -296,7 +365,13 @@ pub fn signature(trace: &Recording) -> Result<Signature, String> {
         }
     }
     let ratio = |a: f64, b: f64| if b > 0.0 { a / b } else { f64::NAN };
-    let rms = |s: f64, n: usize| if n > 0 { (s / n as f64).sqrt() } else { f64::NAN };
+    let rms = |s: f64, n: usize| {
+        if n > 0 {
+            (s / n as f64).sqrt()
+        } else {
+            f64::NAN
+        }
+    };
     Ok(Signature {
         inward_width_ratio: ratio(hin, tin),
         outward_width_ratio: ratio(hout, tout),

@@ -9,14 +9,16 @@ use pulsr_analysis::plots::{
     save_svg_and_png, ConditionSeries, GroupedBarFigure, SpreadFigure, SpreadGroup,
     TrajectoryFigure, TrajectoryPanel,
 };
-use pulsr_analysis::report::{fmt_fixed, fmt_mean_sd, write_trials_csv, MarkdownTable, TrialRecord};
+use pulsr_analysis::report::{
+    fmt_fixed, fmt_mean_sd, write_trials_csv, MarkdownTable, TrialRecord,
+};
 use pulsr_analysis::stats::{anova_one_way, Anova, Summary};
 use std::fmt::Write as _;
 use std::path::Path;
 
 /// Traces are written at 100 Hz (every 10th 1 kHz sample): enough to redraw every figure,
 /// a tenth of the size.
-const TRACE_EVERY: usize = 10;
+pub(crate) const TRACE_EVERY: usize = 10;
 
 /// The paper's reported figures, for the report's comparison.
 const PAPER_MEAN_RMSE_MM: [(&str, f64); 3] = [("fml", 3.98), ("tc", 2.88), ("tc-long-links", 2.91)];
@@ -29,7 +31,7 @@ pub struct Outputs<'a> {
     pub wall_time_s: f64,
 }
 
-fn io(path: &Path) -> impl Fn(std::io::Error) -> String + '_ {
+pub(crate) fn io(path: &Path) -> impl Fn(std::io::Error) -> String + '_ {
     move |e| format!("cannot write {}: {e}", path.display())
 }
 
@@ -82,9 +84,18 @@ pub fn trace_name(r: &TrialRecord) -> String {
 }
 
 fn write_traces(dir: &Path, outcomes: &[TrialOutcome]) -> Result<(), String> {
+    write_traces_named(dir, outcomes, trace_name)
+}
+
+/// Writes each outcome's trace at 100 Hz to `dir/name(record)`.
+pub(crate) fn write_traces_named(
+    dir: &Path,
+    outcomes: &[TrialOutcome],
+    name: impl Fn(&TrialRecord) -> String,
+) -> Result<(), String> {
     std::fs::create_dir_all(dir).map_err(io(dir))?;
     for t in outcomes {
-        let path = dir.join(trace_name(&t.record));
+        let path = dir.join(name(&t.record));
         let tr = &t.trace;
         let mut s = String::with_capacity(tr.len() / TRACE_EVERY * 200);
         s.push_str("time");
@@ -162,7 +173,7 @@ fn anova_json(outcomes: &[TrialOutcome], subjects: &[String]) -> Result<serde_js
     Ok(serde_json::Value::Object(obj))
 }
 
-fn planned_polyline() -> Result<Vec<[f64; 2]>, String> {
+pub(crate) fn planned_polyline() -> Result<Vec<[f64; 2]>, String> {
     let path = pulsr_trajectory::PathSpec::Ellipse(setup::ellipse_spec())
         .build()
         .map_err(|e| e.to_string())?;
@@ -172,7 +183,7 @@ fn planned_polyline() -> Result<Vec<[f64; 2]>, String> {
         .collect())
 }
 
-fn hand_path(t: &TrialOutcome) -> Vec<[f64; 2]> {
+pub(crate) fn hand_path(t: &TrialOutcome) -> Vec<[f64; 2]> {
     let (x, y) = (
         t.trace.column("arm.hand_x").unwrap_or_default(),
         t.trace.column("arm.hand_y").unwrap_or_default(),
@@ -185,7 +196,7 @@ fn hand_path(t: &TrialOutcome) -> Vec<[f64; 2]> {
 }
 
 /// Figure files written, as (caption, stem relative to the output dir).
-type FigureList = Vec<(String, String)>;
+pub(crate) type FigureList = Vec<(String, String)>;
 
 fn conditions_run(o: &Outputs<'_>) -> Vec<Condition> {
     o.opts.conditions.clone()
@@ -221,7 +232,10 @@ fn write_figures(dir: &Path, o: &Outputs<'_>) -> Result<FigureList, String> {
         let stem = format!("trajectories-{}", c.name());
         save_svg_and_png(&fig, &dir.join(&stem)).map_err(e)?;
         list.push((
-            format!("Traced hand paths, condition {} (cf. the paper's Fig. 6 and 7)", c.name()),
+            format!(
+                "Traced hand paths, condition {} (cf. the paper's Fig. 6 and 7)",
+                c.name()
+            ),
             format!("figures/{stem}"),
         ));
 
@@ -231,7 +245,9 @@ fn write_figures(dir: &Path, o: &Outputs<'_>) -> Result<FigureList, String> {
             .iter()
             .map(|s| SpreadGroup {
                 label: s.clone(),
-                values: rmse_of(o.outcomes, c.name(), s).map(|r| r.rmse_mm).collect(),
+                values: rmse_of(o.outcomes, c.name(), s)
+                    .map(|r| r.rmse_mm)
+                    .collect(),
             })
             .collect();
         let fig = SpreadFigure {
@@ -243,7 +259,10 @@ fn write_figures(dir: &Path, o: &Outputs<'_>) -> Result<FigureList, String> {
         let stem = format!("rmse-{}", c.name());
         save_svg_and_png(&fig, &dir.join(&stem)).map_err(e)?;
         list.push((
-            format!("RMSE per subject, condition {} (cf. the paper's Fig. 8-10)", c.name()),
+            format!(
+                "RMSE per subject, condition {} (cf. the paper's Fig. 8-10)",
+                c.name()
+            ),
             format!("figures/{stem}"),
         ));
     }
@@ -255,7 +274,11 @@ fn write_figures(dir: &Path, o: &Outputs<'_>) -> Result<FigureList, String> {
                 .opts
                 .subjects
                 .iter()
-                .map(|s| rmse_of(o.outcomes, c.name(), s).map(|r| r.rmse_mm).collect())
+                .map(|s| {
+                    rmse_of(o.outcomes, c.name(), s)
+                        .map(|r| r.rmse_mm)
+                        .collect()
+                })
                 .collect(),
         })
         .collect();
@@ -278,7 +301,7 @@ fn summary(values: &[f64]) -> Option<Summary> {
     Summary::of(values).ok()
 }
 
-fn mean_sd(values: &[f64], decimals: usize) -> String {
+pub(crate) fn mean_sd(values: &[f64], decimals: usize) -> String {
     match summary(values) {
         Some(s) if values.len() > 1 => fmt_mean_sd(s.mean, s.sd, decimals),
         Some(s) => fmt_fixed(s.mean, decimals),
@@ -329,6 +352,17 @@ fn report_md(o: &Outputs<'_>, anova: &serde_json::Value, figures: &FigureList) -
         "- Conditions: {}. fml: impedance control rendering a 1.5 kg point mass in a 30 N s/m viscous medium; tc: tracking control (impedance with stiffness toward the reference, the pulsr FMU's default gains); tc-long-links: tc with links 1-3 of 0.4 m, link 4 of 0.6 m.",
         opts.conditions.iter().map(|c| c.name()).collect::<Vec<_>>().join(", ")
     );
+    if let Some(c) = &opts.controller {
+        let _ = writeln!(
+            r,
+            "- Controller override: every condition ran with controller `{}` instead of its own impedance mode ({}); the conditions then differ only in their links.",
+            c.label(),
+            match c {
+                crate::controller::ControllerChoice::Builtin(_) => format!("pulsr.fmu's built-in law, controller_mode = {}", c.pulsr_mode()),
+                crate::controller::ControllerChoice::Fmu(p) => format!("controller FMU {} with pulsr.fmu in external mode", p.display()),
+            }
+        );
+    }
     let _ = writeln!(
         r,
         "- Subjects: {}; {} trials each. A trial's seed derives from the master seed, the subject and the trial number (not the condition), so each condition sees the same noise draws.\n",
@@ -336,14 +370,19 @@ fn report_md(o: &Outputs<'_>, anova: &serde_json::Value, figures: &FigureList) -
         opts.trials
     );
 
-    let _ = writeln!(r, "## Tracking error (time-aligned RMSE, mm, mean ± SD over trials)\n");
+    let _ = writeln!(
+        r,
+        "## Tracking error (time-aligned RMSE, mm, mean ± SD over trials)\n"
+    );
     let mut headers = vec!["subject".to_string()];
     headers.extend(opts.conditions.iter().map(|c| c.name().to_string()));
     let mut table = MarkdownTable::new(&headers);
     for s in &opts.subjects {
         let mut row = vec![s.clone()];
         for c in &opts.conditions {
-            let v: Vec<f64> = rmse_of(o.outcomes, c.name(), s).map(|r| r.rmse_mm).collect();
+            let v: Vec<f64> = rmse_of(o.outcomes, c.name(), s)
+                .map(|r| r.rmse_mm)
+                .collect();
             row.push(mean_sd(&v, 2));
         }
         let _ = table.push_row(row);
@@ -386,7 +425,8 @@ fn report_md(o: &Outputs<'_>, anova: &serde_json::Value, figures: &FigureList) -
             if rs.is_empty() {
                 continue;
             }
-            let m = |f: fn(&TrialRecord) -> f64| rs.iter().map(|r| f(r)).sum::<f64>() / rs.len() as f64;
+            let m =
+                |f: fn(&TrialRecord) -> f64| rs.iter().map(|r| f(r)).sum::<f64>() / rs.len() as f64;
             let _ = table.push_row(vec![
                 c.name().to_string(),
                 s.clone(),
@@ -407,15 +447,29 @@ fn report_md(o: &Outputs<'_>, anova: &serde_json::Value, figures: &FigureList) -
     let _ = writeln!(r, "## ANOVA of the subject mean RMSEs\n");
     let mut table = MarkdownTable::new(&["comparison", "F", "p", "F-crit (0.05)", "df", "paper"]);
     for (key, label, paper) in [
-        ("tc_vs_tc_long_links", "tc vs tc-long-links", "F = 0.533, p = 0.479, F-crit = 4.74"),
+        (
+            "tc_vs_tc_long_links",
+            "tc vs tc-long-links",
+            "F = 0.533, p = 0.479, F-crit = 4.74",
+        ),
         ("fml_vs_tc", "fml vs tc", "-"),
     ] {
         let a = &anova[key];
-        let num = |k: &str| a[k].as_f64().map(|v| fmt_fixed(v, 3)).unwrap_or_else(|| "-".into());
+        let num = |k: &str| {
+            a[k].as_f64()
+                .map(|v| fmt_fixed(v, 3))
+                .unwrap_or_else(|| "-".into())
+        };
         let df = format!(
             "{}, {}",
-            a["df_between"].as_u64().map(|v| v.to_string()).unwrap_or("-".into()),
-            a["df_within"].as_u64().map(|v| v.to_string()).unwrap_or("-".into())
+            a["df_between"]
+                .as_u64()
+                .map(|v| v.to_string())
+                .unwrap_or("-".into()),
+            a["df_within"]
+                .as_u64()
+                .map(|v| v.to_string())
+                .unwrap_or("-".into())
         );
         let _ = table.push_row(vec![
             label.to_string(),
@@ -444,7 +498,10 @@ fn report_md(o: &Outputs<'_>, anova: &serde_json::Value, figures: &FigureList) -
 
     let _ = writeln!(r, "## Figures\n");
     for (caption, stem) in figures {
-        let _ = writeln!(r, "### {caption}\n\n![{caption}]({stem}.png)\n\n([SVG]({stem}.svg))\n");
+        let _ = writeln!(
+            r,
+            "### {caption}\n\n![{caption}]({stem}.png)\n\n([SVG]({stem}.svg))\n"
+        );
     }
     let _ = writeln!(
         r,
@@ -477,16 +534,24 @@ fn findings(o: &Outputs<'_>) -> Vec<String> {
         .map(|s| (s.clone(), cond_mean(o, "fml", s), cond_mean(o, "tc", s)))
         .collect();
     if pairs.is_empty() {
-        out.push("TC lowers every subject's error: not tested (fml and tc were not both run).".into());
+        out.push(
+            "TC lowers every subject's error: not tested (fml and tc were not both run).".into(),
+        );
     } else {
-        let worse: Vec<&str> = pairs.iter().filter(|p| p.2 >= p.1).map(|p| p.0.as_str()).collect();
+        let worse: Vec<&str> = pairs
+            .iter()
+            .filter(|p| p.2 >= p.1)
+            .map(|p| p.0.as_str())
+            .collect();
         let detail = pairs
             .iter()
             .map(|(s, a, b)| format!("{s} {a:.2} → {b:.2}"))
             .collect::<Vec<_>>()
             .join(", ");
         if worse.is_empty() {
-            out.push(format!("**Shown.** TC lowers every subject's error (mean RMSE fml → tc, mm: {detail})."));
+            out.push(format!(
+                "**Shown.** TC lowers every subject's error (mean RMSE fml → tc, mm: {detail})."
+            ));
         } else {
             out.push(format!(
                 "**Not shown for {}.** TC does not lower the error of every subject (mean RMSE fml → tc, mm: {detail}).",
@@ -495,11 +560,24 @@ fn findings(o: &Outputs<'_>) -> Vec<String> {
         }
     }
     // 2. Synergies flatten the ellipse on the inward (flexion) or outward (extension) stroke.
-    let cond = if o.opts.conditions.contains(&Condition::Fml) { "fml" } else { o.opts.conditions[0].name() };
-    let ratio = |s: &str, inward: bool| {
-        mean_signature(o.outcomes, cond, s, |g| if inward { g.inward_width_ratio } else { g.outward_width_ratio })
+    let cond = if o.opts.conditions.contains(&Condition::Fml) {
+        "fml"
+    } else {
+        o.opts.conditions[0].name()
     };
-    for (s, inward, stroke) in [("flexion-synergy", true, "inward"), ("extension-synergy", false, "outward")] {
+    let ratio = |s: &str, inward: bool| {
+        mean_signature(o.outcomes, cond, s, |g| {
+            if inward {
+                g.inward_width_ratio
+            } else {
+                g.outward_width_ratio
+            }
+        })
+    };
+    for (s, inward, stroke) in [
+        ("flexion-synergy", true, "inward"),
+        ("extension-synergy", false, "outward"),
+    ] {
         if !(has(o, cond, s) && has(o, cond, "unimpaired")) {
             out.push(format!("{s} flattens the {stroke} stroke: not tested ({s} and unimpaired were not both run)."));
             continue;
@@ -518,10 +596,17 @@ fn findings(o: &Outputs<'_>) -> Vec<String> {
     if has(o, cond, "spasticity") && has(o, cond, "unimpaired") {
         let je = |s: &str| mean_signature(o.outcomes, cond, s, |g| g.jerk_extension_rms);
         let jf = |s: &str| mean_signature(o.outcomes, cond, s, |g| g.jerk_flexion_rms);
-        let (se, sf, ue, uf) = (je("spasticity"), jf("spasticity"), je("unimpaired"), jf("unimpaired"));
-        let shown = se > ue && se / sf > ue / uf;
+        let (se, sf, ue, uf) = (
+            je("spasticity"),
+            jf("spasticity"),
+            je("unimpaired"),
+            jf("unimpaired"),
+        );
+        // Jerkier than the unimpaired subject, and more so while the elbow extends.
+        let (gain_e, gain_f) = (se / ue, sf / uf);
+        let shown = gain_e > 1.0 && gain_e > gain_f;
         out.push(format!(
-            "{} Spasticity jerks during elbow extension ({cond}): RMS hand jerk in extension {se:.2} m/s³ vs {sf:.2} in flexion; unimpaired {ue:.2} vs {uf:.2}.",
+            "{} Spasticity jerks during elbow extension ({cond}): RMS hand jerk while the elbow extends {se:.1} m/s³ ({gain_e:.2} × the unimpaired subject's {ue:.1}), while it flexes {sf:.1} m/s³ ({gain_f:.2} × {uf:.1}).",
             if shown { "**Shown.**" } else { "**Not shown.**" }
         ));
     } else {
@@ -541,16 +626,20 @@ fn findings(o: &Outputs<'_>) -> Vec<String> {
         let means: Vec<f64> = weak.iter().map(|s| cond_mean(o, cond, s)).collect();
         match anova_one_way(&refs) {
             Ok(a) => {
+                // The paper: the error does not follow the severity. Shown when the mean
+                // error does not grow monotonically from mild to severe.
                 let monotonic = means[0] < means[1] && means[1] < means[2];
-                let shown = a.p > 0.05 || !monotonic;
                 out.push(format!(
-                    "{} Weakness shows no systematic pattern ({cond}): mean RMSE mild/moderate/severe {:.2}/{:.2}/{:.2} mm, one-way ANOVA across the three levels F = {:.2}, p = {:.3}{}.",
-                    if shown { "**Shown.**" } else { "**Not shown.**" },
-                    means[0], means[1], means[2], a.f, a.p,
-                    if monotonic { " (the error grows with severity)" } else { "" }
+                    "{} Weakness shows no systematic pattern ({cond}): mean RMSE mild/moderate/severe {:.2}/{:.2}/{:.2} mm{}; one-way ANOVA across the three levels F = {:.2}, p = {:.3}.",
+                    if monotonic { "**Not shown.**" } else { "**Shown.**" },
+                    means[0], means[1], means[2],
+                    if monotonic { ", growing with severity" } else { ", not growing with severity" },
+                    a.f, a.p,
                 ));
             }
-            Err(e) => out.push(format!("Weakness shows no systematic pattern: not tested ({e}).")),
+            Err(e) => out.push(format!(
+                "Weakness shows no systematic pattern: not tested ({e})."
+            )),
         }
     } else {
         out.push("Weakness shows no systematic pattern: not tested (the three weakness levels were not all run).".into());

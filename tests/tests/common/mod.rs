@@ -62,6 +62,7 @@ pub fn trial(laps: f64) -> TrialSpec {
         trial: 0,
         seed: trial_seed(1, "spasticity", 0),
         laps,
+        controller: None,
     }
 }
 
@@ -79,7 +80,9 @@ pub fn max_abs_diff(a: &Recording, b: &Recording, name: &str) -> f64 {
 /// The extent (max - min) of a column: the hand must actually travel for a comparison to
 /// mean anything.
 pub fn extent(rec: &Recording, name: &str) -> f64 {
-    let x = rec.column(name).unwrap_or_else(|| panic!("no column {name}"));
+    let x = rec
+        .column(name)
+        .unwrap_or_else(|| panic!("no column {name}"));
     let (lo, hi) = x
         .iter()
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &v| {
