@@ -28,6 +28,10 @@ fn same_trajectory(law: &str) {
     let builtin = run(ControllerChoice::Builtin(law.into()), &fmus);
     let standalone = dir.join(format!("controller-{law}.fmu"));
     let external = run(ControllerChoice::Fmu(standalone.clone()), &fmus);
+    // In-process: pulsr's built-in law and the controller FMU's registered twin. (FMI vs
+    // in-process identity is tests/tests/in_process_trial.rs's subject; comparing like with
+    // like keeps this test independent of whether the FMUs were rebuilt.)
+    let builtin_ip = run(ControllerChoice::Builtin(law.into()), &Models::InProcess);
     let twin = run(ControllerChoice::Fmu(standalone), &Models::InProcess);
     assert!(
         common::extent(&builtin, "arm.hand_y") > 0.2,
@@ -45,7 +49,7 @@ fn same_trajectory(law: &str) {
             d, 0.0,
             "{law}: {name} differs by {d} between built-in and controller FMU"
         );
-        let d = common::max_abs_diff(&builtin, &twin, name);
+        let d = common::max_abs_diff(&builtin_ip, &twin, name);
         assert_eq!(
             d, 0.0,
             "{law}: {name} differs by {d} between built-in and in-process twin"

@@ -639,12 +639,9 @@ impl VirtualArm {
             // Semi-implicit Euler under muscle, passive and interaction torques.
             let sk = &self.model.skeleton;
             let pas = sk.passive_moments(self.q, self.qd);
-            let fx = sk.hand_force_torques(self.q, self.f_ext);
-            let tau = [
-                self.tau_muscle[0] + pas[0] + fx[0],
-                self.tau_muscle[1] + pas[1] + fx[1],
-            ];
-            (self.q, self.qd) = sk.step_semi_implicit(self.q, self.qd, tau, h);
+            let tau = [self.tau_muscle[0] + pas[0], self.tau_muscle[1] + pas[1]];
+            (self.q, self.qd) =
+                sk.step_semi_implicit_hand_force(self.q, self.qd, tau, self.f_ext, h);
         }
         let n = self.model.len();
         let q = self.q;
@@ -689,7 +686,7 @@ impl VirtualArm {
             exc[i] = u;
             if u != decay_u[i] {
                 let c = &consts[i];
-                decay[i] = (-(c.c1 * u + c.c2) * h).exp();
+                decay[i] = crate::exp::exp(-(c.c1 * u + c.c2) * h);
                 decay_u[i] = u;
             }
             act[i] = u + (act[i] - u) * decay[i];

@@ -46,6 +46,7 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod arm;
+pub mod exp;
 pub mod history;
 pub mod model;
 pub mod muscle;

@@ -5,6 +5,7 @@
 //! velocity `v` in L_CEopt/s (positive = lengthening), forces normalised by Fmax unless a
 //! name says `_n` (newtons). Musculotendon and tendon lengths are in metres.
 
+use crate::exp::exp;
 use serde::{Deserialize, Serialize};
 
 /// Width of the Gaussian force-length curve (paper eq 4: W = 0.56).
@@ -102,7 +103,7 @@ impl MuscleConsts {
 #[inline]
 pub fn force_length(x: f64) -> (f64, f64) {
     let z = (x - 1.0) * INV_W;
-    let f = (-z * z).exp();
+    let f = exp(-z * z);
     (f, (-2.0 * INV_W) * z * f)
 }
 
@@ -505,7 +506,7 @@ pub fn fibre_force_split_cos(
 /// a(h) = u + (a0 - u) exp(-(c1 u + c2) h).
 #[inline]
 pub fn activation_step(c: &MuscleConsts, a0: f64, u: f64, h: f64) -> f64 {
-    u + (a0 - u) * (-(c.c1 * u + c.c2) * h).exp()
+    u + (a0 - u) * exp(-(c.c1 * u + c.c2) * h)
 }
 
 /// The excitation in [0, 1] that, held for `tau` seconds, brings activation from `a0` to
@@ -518,7 +519,7 @@ pub fn invert_activation(c: &MuscleConsts, a0: f64, a_target: f64, tau: f64) -> 
 /// (exp(-c2 tau), exp(-(c1 + c2) tau)). They depend on the muscle and `tau` only, so a caller
 /// inverting every control tick computes them once ([`invert_activation_with`]).
 pub fn activation_decays(c: &MuscleConsts, tau: f64) -> (f64, f64) {
-    ((-c.c2 * tau).exp(), (-(c.c1 + c.c2) * tau).exp())
+    (exp(-c.c2 * tau), exp(-(c.c1 + c.c2) * tau))
 }
 
 /// [`invert_activation`] with the decay factors of [`activation_decays`] (c, tau) given.
@@ -538,11 +539,13 @@ pub fn invert_activation_with(
         return 1.0;
     }
     // g is increasing on [0, 1] (a higher held excitation never ends lower); safeguarded Newton.
+    // It ends on a residual below 1e-13 or on a step below INVERT_STEP_TOL, which saves the
+    // evaluation (an exp) that would only confirm convergence.
     let (mut lo, mut hi) = (0.0, 1.0);
     let mut u = a_target.clamp(0.0, 1.0);
     for _ in 0..30 {
         let k = c.c1 * u + c.c2;
-        let e = (-k * tau).exp();
+        let e = exp(-k * tau);
         let gu = u + (a0 - u) * e - a_target;
         if gu.abs() < 1e-13 {
             break;
@@ -561,7 +564,16 @@ pub fn invert_activation_with(
         if !(un > lo && un < hi) {
             un = 0.5 * (lo + hi);
         }
+        let done = (un - u).abs() < INVERT_STEP_TOL;
         u = un;
+        if done {
+            break;
+        }
     }
     u
 }
+
+/// Step (in excitation) below which [`invert_activation_with`] stops: a Newton step that
+/// small leaves an error of order its square (~1e-24); a bisection step that small (u is at
+/// an end of the bracket then) leaves the root within it.
+const INVERT_STEP_TOL: f64 = 1e-12;

@@ -217,6 +217,45 @@ impl Skeleton {
         ([q[0] + h * qd[0], q[1] + h * qd[1]], qd)
     }
 
+    /// [`step_semi_implicit`](Self::step_semi_implicit) under the torques `tau` (N m) plus a
+    /// force `f` (N, table frame) on the hand: the Jacobian, mass matrix and velocity terms
+    /// share two `sin_cos` calls (sin and cos of the elbow angle follow from those of q0 and
+    /// q0 + q1, equal to the direct ones within rounding).
+    #[inline]
+    pub fn step_semi_implicit_hand_force(
+        &self,
+        q: [f64; 2],
+        qd: [f64; 2],
+        tau: [f64; 2],
+        f: [f64; 2],
+        h: f64,
+    ) -> ([f64; 2], [f64; 2]) {
+        let (l1, l2) = (self.upper_arm.length, self.forearm.length);
+        let (s1, c1) = q[0].sin_cos();
+        let (s12, c12) = (q[0] + q[1]).sin_cos();
+        // q1 = (q0 + q1) - q0
+        let c2 = c12 * c1 + s12 * s1;
+        let s2 = s12 * c1 - c12 * s1;
+        // J^T f with J = [[-l1 s1 - l2 s12, -l2 s12], [l1 c1 + l2 c12, l2 c12]]
+        let j = [
+            [-l1 * s1 - l2 * s12, -l2 * s12],
+            [l1 * c1 + l2 * c12, l2 * c12],
+        ];
+        let tf = [
+            tau[0] + j[0][0] * f[0] + j[1][0] * f[1],
+            tau[1] + j[0][1] * f[0] + j[1][1] * f[1],
+        ];
+        let (al, be, de) = self.consts();
+        let m = [[al + 2.0 * be * c2, de + be * c2], [de + be * c2, de]];
+        let hv = [
+            -be * s2 * (2.0 * qd[0] * qd[1] + qd[1] * qd[1]),
+            be * s2 * qd[0] * qd[0],
+        ];
+        let qdd = solve2(&m, [tf[0] - hv[0], tf[1] - hv[1]]);
+        let qd = [qd[0] + h * qdd[0], qd[1] + h * qdd[1]];
+        ([q[0] + h * qd[0], q[1] + h * qd[1]], qd)
+    }
+
     /// Joint torques (N m) of a force (N, table frame) acting on the hand: J^T f.
     #[inline]
     pub fn hand_force_torques(&self, q: [f64; 2], f: [f64; 2]) -> [f64; 2] {
@@ -340,5 +379,32 @@ impl Marker {
 
     fn is_hand(&self, sk: &Skeleton) -> bool {
         self.segment == 1 && self.local[0] == sk.forearm.length && self.local[1] == 0.0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::model::ArmModel;
+
+    #[test]
+    fn shared_trig_step_equals_the_separate_terms() {
+        let sk = ArmModel::default_model().skeleton;
+        for k in 0..200 {
+            let t = k as f64 * 0.05;
+            let q = [0.3 + 1.2 * t.sin(), 0.2 + 1.1 * (1.0 + (0.7 * t).cos())];
+            let qd = [2.0 * (1.3 * t).cos(), -1.5 * (0.9 * t).sin()];
+            let (tau, f) = ([1.5 * t.cos(), -0.7], [10.0 * (2.0 * t).sin(), -4.0]);
+            let fx = sk.hand_force_torques(q, f);
+            let tau_all = [tau[0] + fx[0], tau[1] + fx[1]];
+            let (qa, qda) = sk.step_semi_implicit(q, qd, tau_all, 1e-3);
+            let (qb, qdb) = sk.step_semi_implicit_hand_force(q, qd, tau, f, 1e-3);
+            for i in 0..2 {
+                assert!((qa[i] - qb[i]).abs() < 1e-14, "q {k} {i}");
+                assert!(
+                    (qda[i] - qdb[i]).abs() < 1e-11 * (1.0 + qda[i].abs()),
+                    "qd {k} {i}"
+                );
+            }
+        }
     }
 }

@@ -577,3 +577,92 @@ pub fn execute(a: &BenchArgs) -> Result<(), String> {
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn median_of_odd_and_even_samples() {
+        assert_eq!(median(vec![3.0, 1.0, 2.0]), 2.0);
+        assert_eq!(median(vec![4.0, 1.0, 3.0, 2.0]), 2.5);
+        let t = Timing::new(vec![0.3, 0.1, 0.2]);
+        assert_eq!((t.wall_s, t.min_s), (0.2, 0.1));
+    }
+
+    /// A short trial end to end: the JSON's figures are consistent with each other and with
+    /// the trial (the packaged FMUs come from PULSR_FMU_DIR or $CARGO_TARGET_DIR/fmus).
+    #[test]
+    fn bench_json_is_self_consistent() {
+        let fmu_dir = std::env::var_os("PULSR_FMU_DIR")
+            .map(PathBuf::from)
+            .unwrap_or_else(|| {
+                let t = trial::default_fmu_dir();
+                if t.is_absolute() {
+                    t
+                } else {
+                    workspace_root().join(t)
+                }
+            });
+        if let Err(e) = trial::check_fmu_dir(&fmu_dir) {
+            panic!("{e}");
+        }
+        let dir = tempfile::tempdir().unwrap();
+        let json_path = dir.path().join("bench.json");
+        let sys_path = dir.path().join("system.json");
+        let args = BenchArgs {
+            condition: "fml".into(),
+            subject: "spasticity".into(),
+            laps: 0.1,
+            seed: 3,
+            repeats: 2,
+            fmpy_repeats: 1,
+            fmu_dir: Some(fmu_dir),
+            python: None,
+            fmpy_script: None,
+            no_fmpy: true,
+            experiment: false,
+            json: Some(json_path.clone()),
+            dump_system: Some(sys_path.clone()),
+        };
+        execute(&args).expect("bench runs");
+        let v: Value = serde_json::from_str(&std::fs::read_to_string(&json_path).unwrap()).unwrap();
+        assert_eq!(v["trial"]["steps"].as_f64(), Some(500.0));
+        assert_eq!(
+            v["trial"]["seed"].as_u64(),
+            Some(trial_seed(3, "spasticity", 0))
+        );
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * b.abs().max(1.0);
+        for k in ["fmi", "in_process"] {
+            let t = &v[k];
+            let wall = t["wall_time_s"].as_f64().unwrap();
+            assert!(wall > 0.0 && t["min_wall_time_s"].as_f64().unwrap() <= wall);
+            assert!(close(t["real_time_factor"].as_f64().unwrap() * wall, 0.5));
+            assert_eq!(t["runs_s"].as_array().unwrap().len(), 2);
+            let split = &v["unit_do_step"][k];
+            let parts: f64 = ["trajectory", "arm", "pulsr", "master_and_get_set"]
+                .iter()
+                .map(|u| split[u]["s"].as_f64().unwrap())
+                .sum();
+            assert!(close(parts, split["wall_s"].as_f64().unwrap()));
+            assert!(split["arm"]["s"].as_f64().unwrap() > 0.0);
+        }
+        let (f, i) = (
+            v["fmi"]["wall_time_s"].as_f64().unwrap(),
+            v["in_process"]["wall_time_s"].as_f64().unwrap(),
+        );
+        assert!(close(
+            v["fmi_overhead_pct"].as_f64().unwrap(),
+            100.0 * (f - i) / i
+        ));
+        assert!(v["fmpy"]["skipped"].as_str().unwrap().contains("--no-fmpy"));
+        assert!(v["speedup_vs_fmpy"].is_null());
+        // The dumped description is the trial over the FMUs and runs as it is.
+        let desc = SystemDescription::from_file(&sys_path).unwrap();
+        assert_eq!(desc.fmus.len(), 3);
+        assert!(desc
+            .fmus
+            .iter()
+            .all(|u| u.path.as_ref().is_some_and(|p| p.is_file())));
+    }
+}

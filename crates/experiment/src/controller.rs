@@ -217,6 +217,7 @@ pub fn inspect_controller(loader: &mut Loader, path: &Path) -> Result<Controller
         }
         Err(e) => return Err(e.to_string()),
     };
+    crate::python_host::keep_loaded(&fmu);
     let d = fmu.description();
     check_interface(&format!("controller FMU {}", path.display()), &d.variables)?;
     let has = |n: &str, c: Causality| {

@@ -11,9 +11,10 @@
 //! Which libpython: `$PULSR_LIBPYTHON` (a path), else the shared library of the Python found
 //! as `$PULSR_PYTHON`, `python3` (asked through `sysconfig`).
 
+use pulsr_master::Fmu;
 use std::path::PathBuf;
 use std::process::Command;
-use std::sync::OnceLock;
+use std::sync::{Arc, Mutex, MutexGuard, OnceLock};
 
 /// True when a load error says the binary needs the Python C API.
 pub fn needs_libpython(error: &str) -> bool {
@@ -55,10 +56,42 @@ pub fn find_libpython() -> Result<PathBuf, String> {
     Ok(PathBuf::from(path))
 }
 
+static LOADED: OnceLock<Result<(), String>> = OnceLock::new();
+
+/// True once [`load_libpython`] has loaded libpython into this process.
+pub fn libpython_loaded() -> bool {
+    matches!(LOADED.get(), Some(Ok(())))
+}
+
+/// A process-wide lock to hold over a whole co-simulation with a third-party controller FMU
+/// once libpython is loaded (`None` before): pythonfmu instances used from two threads at
+/// once crash the process (seen: a segmentation fault with two parallel trials of a
+/// pythonfmu controller; one at a time, any number of trials run fine), so such trials run
+/// one at a time. Python's global interpreter lock would serialise most of their work
+/// anyway.
+pub fn serial_guard() -> Option<MutexGuard<'static, ()>> {
+    static SERIAL: Mutex<()> = Mutex::new(());
+    libpython_loaded().then(|| SERIAL.lock().unwrap_or_else(|e| e.into_inner()))
+}
+
+/// Keeps `fmu` (its library) loaded for the life of the process once libpython is loaded:
+/// unloading a pythonfmu binary finalizes the embedded interpreter, which crashes any other
+/// instance still using it (seen: `PyThreadState_New(interp=NULL)` in one worker while
+/// another unloaded its copy). Costs one unpacked FMU in the temporary directory per
+/// controller FMU and process.
+pub fn keep_loaded(fmu: &Arc<Fmu>) {
+    static KEPT: Mutex<Vec<Arc<Fmu>>> = Mutex::new(Vec::new());
+    if libpython_loaded() {
+        let mut kept = KEPT.lock().unwrap_or_else(|e| e.into_inner());
+        if !kept.iter().any(|f| Arc::ptr_eq(f, fmu)) {
+            kept.push(fmu.clone());
+        }
+    }
+}
+
 /// Loads libpython into the process with global symbols, once; later calls return the
 /// first result.
 pub fn load_libpython() -> Result<(), String> {
-    static LOADED: OnceLock<Result<(), String>> = OnceLock::new();
     LOADED
         .get_or_init(|| {
             let path = find_libpython()?;

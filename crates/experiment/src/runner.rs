@@ -2,6 +2,7 @@
 //! in the spec), and results are kept in plan order, so the output does not depend on the
 //! number of jobs.
 
+use crate::controller::{inspect_controller, ControllerChoice};
 use crate::trial::{self, Models, TrialOutcome, TrialSpec};
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
@@ -57,10 +58,23 @@ pub fn run_plan(
         .num_threads(jobs)
         .build()
         .map_err(|e| format!("cannot start {jobs} worker threads: {e}"))?;
+    // One loader for all workers (clones share its FMU cache): each controller FMU is
+    // unpacked and loaded once, so a pythonfmu one has a single embedded interpreter.
+    // Errors here reappear in the trials that use the FMU.
+    let mut base = trial::loader(models);
+    let mut seen = Vec::new();
+    for spec in plan {
+        if let Some(ControllerChoice::Fmu(p)) = &spec.controller {
+            if !seen.contains(&p) {
+                seen.push(p);
+                let _ = inspect_controller(&mut base, p);
+            }
+        }
+    }
     let results = pool.install(|| {
         plan.par_iter()
             .map_init(
-                || trial::loader(models),
+                || base.clone(),
                 |loader, spec| {
                     let r = trial::run_trial(spec, models, loader, &path).map_err(|error| {
                         TrialFailure {

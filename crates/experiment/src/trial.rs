@@ -213,9 +213,18 @@ pub fn run_trial(
         _ => None,
     };
     let desc = system_with(spec, models, fit.as_ref())?;
+    // A controller FMU run through FMI may be a pythonfmu one: those run one at a time.
+    let serial = desc
+        .fmus
+        .iter()
+        .any(|u| u.name == CONTROLLER_INSTANCE && u.path.is_some())
+        .then(crate::python_host::serial_guard)
+        .flatten();
     let mut sim = loader.build(&desc).map_err(|e| e.to_string())?;
     let summary = sim.run().map_err(|e| e.to_string())?;
     let trace = sim.into_recording();
+    // (into_recording freed the instances.)
+    drop(serial);
     let record = metrics(spec, &trace, path)?;
     let signature = signature(&trace)?;
     Ok(TrialOutcome {

@@ -61,6 +61,21 @@ pub struct Actuators {
     pub saturated: [bool; 2],
     /// The weighted RMS exceeds the continuous rating (per joint).
     pub over_rating: [bool; 2],
+    /// The monitor's weight 1 - exp(-dt / window) for the hold time it was made for (the
+    /// hold is the same every control instant: one exp per run instead of per sample).
+    /// Zero for dt = 0, which is the formula's value there.
+    #[serde(skip)]
+    weight: WeightCache,
+}
+
+/// (hold time s, weight): a cache that takes no part in comparisons.
+#[derive(Debug, Clone, Copy, Default)]
+struct WeightCache(f64, f64);
+
+impl PartialEq for WeightCache {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
 }
 
 impl Actuators {
@@ -70,6 +85,7 @@ impl Actuators {
             mean_square: [0.0; 2],
             saturated: [false; 2],
             over_rating: [false; 2],
+            weight: WeightCache(0.0, 0.0),
         }
     }
 
@@ -78,7 +94,10 @@ impl Actuators {
     /// torques (N m).
     pub fn apply(&mut self, cmd: [f64; 2], dt: f64) -> [f64; 2] {
         let p = self.params.peak;
-        let w = 1.0 - (-dt / self.params.rating_window).exp();
+        if dt != self.weight.0 {
+            self.weight = WeightCache(dt, 1.0 - (-dt / self.params.rating_window).exp());
+        }
+        let w = self.weight.1;
         let mut out = [0.0; 2];
         for i in 0..2 {
             let c = cmd[i];

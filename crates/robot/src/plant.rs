@@ -25,6 +25,60 @@ pub struct EndEffector {
     pub v: [f64; 2],
 }
 
+/// sin and cos of both joint angles at the angles `q` (rad): computed once per
+/// communication step and carried across the sub-steps by rotation, which replaces two
+/// `sin_cos` calls per sub-step by a few multiplications.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct JointTrig {
+    pub q: [f64; 2],
+    pub s: [f64; 2],
+    pub c: [f64; 2],
+}
+
+/// Largest angle increment (rad) [`JointTrig::advanced`] rotates by; beyond it the sines are
+/// recomputed. At 1e-2 the series' truncation error is below 3e-18 (d^7/5040).
+const ROTATE_MAX: f64 = 1e-2;
+
+impl JointTrig {
+    /// sin and cos at `q` by the library functions.
+    #[inline]
+    pub fn new(q: [f64; 2]) -> Self {
+        let (s1, c1) = q[0].sin_cos();
+        let (s2, c2) = q[1].sin_cos();
+        Self {
+            q,
+            s: [s1, s2],
+            c: [c1, c2],
+        }
+    }
+
+    /// The same at `q_new`, by rotating through d = q_new - q (exact in floating point for a
+    /// small step) with the Taylor series of sin d and cos d - 1 (truncation below 3e-18):
+    /// equal to [`JointTrig::new`] within a few units in the last place.
+    #[inline]
+    pub fn advanced(&self, q_new: [f64; 2]) -> Self {
+        let mut out = Self {
+            q: q_new,
+            s: [0.0; 2],
+            c: [0.0; 2],
+        };
+        for i in 0..2 {
+            let d = q_new[i] - self.q[i];
+            if !(d.abs() <= ROTATE_MAX) {
+                return Self::new(q_new);
+            }
+            let d2 = d * d;
+            let sd = d
+                * (1.0 - d2 * (1.0 / 6.0) * (1.0 - d2 * (1.0 / 20.0) * (1.0 - d2 * (1.0 / 42.0))));
+            let cm1 = -0.5 * d2 * (1.0 - d2 * (1.0 / 12.0) * (1.0 - d2 * (1.0 / 30.0)));
+            let (s, c) = (self.s[i], self.c[i]);
+            out.s[i] = s + (s * cm1 + c * sd);
+            out.c[i] = c + (c * cm1 - s * sd);
+        }
+        out
+    }
+}
+
 /// The true robot (plant) model and its state.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Plant {
@@ -58,6 +112,27 @@ impl Plant {
         self.model.kinematics_pos_vel(self.state.q, self.state.qd)
     }
 
+    /// [`kinematics`](Self::kinematics) with the joint angles' sin and cos given (`t` must
+    /// be at the current angles).
+    #[inline]
+    pub fn kinematics_trig(&self, t: &JointTrig) -> Kinematics {
+        let g = &self.model.geometry;
+        let ([s1, s2], [c1, c2]) = (t.s, t.c);
+        let jac = [[-g.l1 * s1, -g.l4 * s2], [g.l1 * c1, g.l4 * c2]];
+        let qd = self.state.qd;
+        Kinematics {
+            x: [g.l1 * c1 + g.l4 * c2, g.l1 * s1 + g.l4 * s2],
+            v: [
+                jac[0][0] * qd[0] + jac[0][1] * qd[1],
+                jac[1][0] * qd[0] + jac[1][1] * qd[1],
+            ],
+            jac,
+            jdot_qd: [0.0; 2],
+            cphi: c2 * c1 + s2 * s1,
+            sphi: s2 * c1 - c2 * s1,
+        }
+    }
+
     /// One sub-step of `h` (s) with joint torques `tau` (N m) and the force `fb` (N) on B,
     /// from the state `k` was computed at. Returns the generalised force of `fb`
     /// (J^T fb, N m) and the friction torques used (N m).
@@ -87,5 +162,42 @@ impl Plant {
             qd: qd_new,
         };
         (jtf, fr)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::params::RobotParams;
+
+    #[test]
+    fn rotated_trig_matches_library_and_kinematics() {
+        let model = RobotParams::paper().model();
+        let mut q = [0.7, 2.4];
+        let mut t = JointTrig::new(q);
+        // 4000 rotations by increments up to 5e-3 rad: the error stays at rounding level
+        for k in 0..4000 {
+            let d = [
+                5e-3 * (k as f64 * 0.37).sin(),
+                -3e-3 * (k as f64 * 0.11).cos(),
+            ];
+            q = [q[0] + d[0], q[1] + d[1]];
+            t = t.advanced(q);
+            let e = JointTrig::new(q);
+            for i in 0..2 {
+                assert!((t.s[i] - e.s[i]).abs() < 2e-14, "sin {k} {i}");
+                assert!((t.c[i] - e.c[i]).abs() < 2e-14, "cos {k} {i}");
+            }
+        }
+        // a large jump falls back to the library
+        let t2 = t.advanced([q[0] + 0.5, q[1]]);
+        assert_eq!(t2, JointTrig::new([q[0] + 0.5, q[1]]));
+        let plant = Plant::new(model, JointState { q, qd: [0.3, -1.2] });
+        let a = plant.kinematics_trig(&JointTrig::new(q));
+        let b = plant.kinematics();
+        assert_eq!(
+            (a.x, a.v, a.jac, a.cphi, a.sphi),
+            (b.x, b.v, b.jac, b.cphi, b.sphi)
+        );
     }
 }

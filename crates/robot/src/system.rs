@@ -27,7 +27,7 @@
 
 use crate::actuator::{ActuatorParams, Actuators};
 use crate::params::RobotParams;
-use crate::plant::{JointState, Plant};
+use crate::plant::{JointState, JointTrig, Plant};
 use crate::sensors::{EncoderParams, ForceSensor, ForceSensorParams, VelocityEstimator};
 use crate::strap::{HandState, StrapParams};
 use pulsr_controllers::robot_model::solve2;
@@ -324,6 +324,25 @@ pub struct PulsrSystem {
     /// Energy bookkeeping over the whole run (J): work of the motors, of the forces on B,
     /// and dissipated by friction.
     energy: EnergyLedger,
+    /// sin/cos of the joint angles at the end of the last step (a cache: used only when the
+    /// state is still at those angles).
+    #[serde(skip)]
+    trig: TrigCache,
+}
+
+/// A cache of [`JointTrig`] that takes no part in comparisons or serialisation, with the
+/// number of steps it has been carried by rotation since it was last computed afresh.
+#[derive(Debug, Clone, Copy, Default)]
+struct TrigCache(Option<JointTrig>, u32);
+
+/// Steps the end-of-step sines are carried by rotation before they are recomputed by the
+/// library (bounds the accumulated rounding to ~1e-14).
+const TRIG_REFRESH: u32 = 64;
+
+impl PartialEq for TrigCache {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
 }
 
 /// Cumulative energy flows (J), computed consistently with the discrete integrator.
@@ -363,6 +382,7 @@ impl PulsrSystem {
             time: 0.0,
             outputs: PulsrOutputs::default(),
             energy: EnergyLedger::default(),
+            trig: TrigCache::default(),
             config,
         })
     }
@@ -522,9 +542,37 @@ impl PulsrSystem {
         [e.angle(e.count(q[0])), e.angle(e.count(q[1]))]
     }
 
+    /// sin/cos of the current joint angles: the cached ones when the state has not moved.
+    #[inline]
+    fn trig_now(&self) -> JointTrig {
+        let q = self.plant.state.q;
+        match self.trig.0 {
+            Some(t) if t.q == q => t,
+            _ => JointTrig::new(q),
+        }
+    }
+
     fn refresh_state_outputs(&mut self, singular_ctrl: bool) {
+        self.refresh_state_outputs_from(singular_ctrl, None);
+    }
+
+    /// `rotated`: the sines at the current angles carried by rotation, used unless the cache
+    /// is due for a fresh computation.
+    fn refresh_state_outputs_from(&mut self, singular_ctrl: bool, rotated: Option<JointTrig>) {
         let s = self.plant.state;
-        let ee = self.plant.kinematics();
+        let age = self.trig.1 + 1;
+        let trig = match rotated {
+            Some(t) if age < TRIG_REFRESH && t.q == s.q => {
+                self.trig = TrigCache(Some(t), age);
+                t
+            }
+            _ => {
+                let t = JointTrig::new(s.q);
+                self.trig = TrigCache(Some(t), 0);
+                t
+            }
+        };
+        let ee = self.plant.kinematics_trig(&trig);
         let e = &self.config.encoder;
         let o = &mut self.outputs;
         o.ee_pos = ee.x;
@@ -534,7 +582,7 @@ impl PulsrSystem {
         o.encoder_count = [e.count(s.q[0]), e.count(s.q[1])];
         o.encoder_theta = [e.angle(o.encoder_count[0]), e.angle(o.encoder_count[1])];
         let g = &self.config.robot.geometry;
-        let sphi = (s.q[1] - s.q[0]).sin().abs();
+        let sphi = ee.sphi.abs();
         o.singular =
             singular_ctrl || !g.within_limits(s.q) || sphi < self.config.gains.singular_sin;
     }
@@ -544,7 +592,9 @@ impl PulsrSystem {
         if !(h.is_finite() && h > 0.0) {
             return Err(format!("pulsr: step size {h} s: expected > 0"));
         }
-        let n = (h / self.config.max_substep).ceil().max(1.0) as usize;
+        // The tolerance keeps a step of (n+1)h - nh, a hair above h in floating point, at the
+        // same sub-step count as h itself.
+        let n = (h / self.config.max_substep - 1e-9).ceil().max(1.0) as usize;
         let hs = h / n as f64;
         let strap = self.config.strap;
         let hand0 = self.hand_prev;
@@ -555,10 +605,14 @@ impl PulsrSystem {
         let push = inp.push;
         let mut samples = 0u32;
         let mut first_at_start = false;
+        let mut trig = self.trig_now();
         for k in 0..n {
             let s = k as f64 / n as f64;
             let hand = hand0.lerp(&hand1, s);
-            let kin = self.plant.kinematics();
+            if k > 0 {
+                trig = trig.advanced(self.plant.state.q);
+            }
+            let kin = self.plant.kinematics_trig(&trig);
             let fs = if strap.attached {
                 strap.force_on_robot(kin.x, kin.v, hand.pos, hand.vel)
             } else {
@@ -619,7 +673,8 @@ impl PulsrSystem {
         self.outputs.fes = self.command.fes;
         self.outputs.saturated = saturated;
         self.outputs.over_rating = self.actuators.over_rating;
-        self.refresh_state_outputs(singular_ctrl);
+        let end_trig = trig.advanced(self.plant.state.q);
+        self.refresh_state_outputs_from(singular_ctrl, Some(end_trig));
         if self.config.control == ControlMode::External {
             self.push_prev = push;
             self.presample(inp.reference);
