@@ -11,8 +11,8 @@
 /// 128 / ln 2.
 const INV_LN2_N: f64 = 128.0 * std::f64::consts::LOG2_E;
 /// ln 2 / 128 split so that `k * LN2_N_HI` is exact for |k| < 2^21 (fdlibm's ln2_hi / 128).
-const LN2_N_HI: f64 = 6.931_471_803_691_238_164_90e-1 / 128.0;
-const LN2_N_LO: f64 = 1.908_214_929_270_587_700_02e-10 / 128.0;
+const LN2_N_HI: f64 = f64::from_bits(0x3fe6_2e42_fee0_0000) / 128.0;
+const LN2_N_LO: f64 = f64::from_bits(0x3dea_39ef_3579_3c76) / 128.0;
 /// 1.5 * 2^52: adding and subtracting it rounds to the nearest integer, which is then in the
 /// low bits of the sum.
 const ROUND: f64 = 6_755_399_441_055_744.0;
@@ -20,7 +20,7 @@ const ROUND: f64 = 6_755_399_441_055_744.0;
 const LIMIT: f64 = 708.0;
 
 /// 2^(j/128), j = 0..127, correctly rounded (computed with 60-digit decimal arithmetic).
-#[allow(clippy::excessive_precision)]
+#[allow(clippy::approx_constant)]
 static POW2_FRAC: [f64; 128] = [
     1.0,
     1.0054299011128027,
@@ -155,7 +155,7 @@ static POW2_FRAC: [f64; 128] = [
 /// e^x.
 #[inline(always)]
 pub fn exp(x: f64) -> f64 {
-    if !(x.abs() < LIMIT) {
+    if x.abs() >= LIMIT || x.is_nan() {
         return x.exp();
     }
     let kd = x * INV_LN2_N + ROUND;

@@ -62,6 +62,12 @@ pub fn run_plan(
     // unpacked and loaded once, so a pythonfmu one has a single embedded interpreter.
     // Errors here reappear in the trials that use the FMU.
     let mut base = trial::loader(models);
+    if let Models::Fmus(dir) = models {
+        // Unpack the paper's FMUs once, not once per worker split.
+        for name in ["trajectory", "arm", "pulsr"] {
+            let _ = base.fmu(&dir.join(format!("{name}.fmu")));
+        }
+    }
     let mut seen = Vec::new();
     for spec in plan {
         if let Some(ControllerChoice::Fmu(p)) = &spec.controller {

@@ -28,7 +28,7 @@ pub struct EndEffector {
 /// sin and cos of both joint angles at the angles `q` (rad): computed once per
 /// communication step and carried across the sub-steps by rotation, which replaces two
 /// `sin_cos` calls per sub-step by a few multiplications.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct JointTrig {
     pub q: [f64; 2],
     pub s: [f64; 2],
@@ -64,7 +64,7 @@ impl JointTrig {
         };
         for i in 0..2 {
             let d = q_new[i] - self.q[i];
-            if !(d.abs() <= ROTATE_MAX) {
+            if d.abs() > ROTATE_MAX || d.is_nan() {
                 return Self::new(q_new);
             }
             let d2 = d * d;

@@ -325,14 +325,16 @@ pub struct PulsrSystem {
     /// and dissipated by friction.
     energy: EnergyLedger,
     /// sin/cos of the joint angles at the end of the last step (a cache: used only when the
-    /// state is still at those angles).
-    #[serde(skip)]
+    /// state is still at those angles). Serialised with the state, because the rotated
+    /// sines differ from fresh ones in the last bits: a restored FMU state must continue
+    /// bit for bit.
+    #[serde(default)]
     trig: TrigCache,
 }
 
-/// A cache of [`JointTrig`] that takes no part in comparisons or serialisation, with the
-/// number of steps it has been carried by rotation since it was last computed afresh.
-#[derive(Debug, Clone, Copy, Default)]
+/// A cache of [`JointTrig`] that takes no part in comparisons, with the number of steps it
+/// has been carried by rotation since it was last computed afresh.
+#[derive(Debug, Clone, Copy, Default, Serialize, Deserialize)]
 struct TrigCache(Option<JointTrig>, u32);
 
 /// Steps the end-of-step sines are carried by rotation before they are recomputed by the
@@ -466,7 +468,8 @@ impl PulsrSystem {
     /// and publishes the reading in the outputs. A controller FMU stepped between this
     /// robot's steps thus sees what a built-in law would see, with no extra delay.
     fn presample(&mut self, reference: Reference) {
-        let kin = self.plant.kinematics();
+        // the same sines the next step's first sub-step uses (bit-for-bit with a built-in law)
+        let kin = self.plant.kinematics_trig(&self.trig_now());
         let strap = self.config.strap;
         let hand = self.hand_prev;
         let fs = if strap.attached {

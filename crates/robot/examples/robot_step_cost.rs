@@ -1,9 +1,9 @@
 //! Runs a fixed number of 1 ms steps of the robot (built-in FML impedance law, strap on a
 //! hand moving on a circle, as in the benchmark) and prints a fingerprint of the final state:
 //! for instruction counting with callgrind
-//! (`valgrind --tool=callgrind target/release/examples/step_cost 5000`) and for comparing
+//! (`valgrind --tool=callgrind target/release/examples/robot_step_cost 5000`) and for comparing
 //! results before and after a code change.
-//! Usage: step_cost [steps]
+//! Usage: robot_step_cost [steps]
 use pulsr_robot::workspace::ELLIPSE_CENTRE;
 use pulsr_robot::{HandState, PulsrConfig, PulsrSystem, Reference, StepInputs};
 
