@@ -3,17 +3,18 @@
 //! 0.6 m), and what it writes (trials.csv, traces/, figures/, report.md).
 
 use crate::controller::{inspect_controller, ControllerChoice, COMPARISON};
-use crate::runner::{run_plan, TrialFailure};
+use crate::runner::{run_split, PlanRun};
 use crate::setup::{self, trial_seed, Condition};
-use crate::trial::{self, Models, TrialOutcome, TrialSpec};
-use crate::write::{hand_path, io, mean_sd, planned_polyline, write_traces_named, FigureList};
+use crate::trial::{self, Models, TrialSpec};
+use crate::write::{
+    hand_path, io, mean_sd, planned_polyline, run_line, write_traces_named, FigureList,
+};
 use pulsr_analysis::plots::{
     save_svg_and_png, ConditionSeries, GroupedBarFigure, TrajectoryFigure, TrajectoryPanel,
 };
 use pulsr_analysis::report::{fmt_fixed, write_trials_csv, MarkdownTable, TrialRecord};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
-use std::time::Instant;
 
 /// The robot condition of every comparison trial: the paper's links; the condition's own
 /// controller (tc) is replaced by the trial's.
@@ -122,34 +123,19 @@ impl ControllersOptions {
 }
 
 /// What a run of the comparison produced.
-#[derive(Debug)]
-pub struct ControllersRun {
-    pub outcomes: Vec<TrialOutcome>,
-    pub failures: Vec<TrialFailure>,
-    pub wall_time_s: f64,
-}
+pub type ControllersRun = PlanRun;
 
 /// Runs the comparison and writes its outputs; failed trials are listed in the result and
 /// the report, the others are still written.
 pub fn run_controllers(opts: &ControllersOptions) -> Result<ControllersRun, String> {
     opts.check()?;
-    std::fs::create_dir_all(&opts.out)
-        .map_err(|e| format!("cannot create output directory {}: {e}", opts.out.display()))?;
-    let start = Instant::now();
-    let plan = opts.plan();
-    let results = run_plan(&plan, &opts.models, opts.jobs, opts.progress)?;
-    let (mut outcomes, mut failures) = (Vec::new(), Vec::new());
-    for r in results {
-        match r {
-            Ok(o) => outcomes.push(o),
-            Err(f) => failures.push(f),
-        }
-    }
-    let run = ControllersRun {
-        outcomes,
-        failures,
-        wall_time_s: start.elapsed().as_secs_f64(),
-    };
+    let run = run_split(
+        &opts.out,
+        &opts.plan(),
+        &opts.models,
+        opts.jobs,
+        opts.progress,
+    )?;
     write_comparison(opts, &run)?;
     Ok(run)
 }
@@ -441,17 +427,16 @@ fn report_md(v: &View<'_>, figures: &FigureList) -> String {
     let _ = writeln!(r, "# Controller comparison\n");
     let _ = writeln!(
         r,
-        "pulsr-sim {} · {} trials ({} failed) · master seed {} · jobs {} · wall time {:.1} s · models: {}\n",
-        env!("CARGO_PKG_VERSION"),
-        run.outcomes.len() + run.failures.len(),
-        run.failures.len(),
-        opts.seed,
-        if opts.jobs == 0 { "all cores".to_string() } else { opts.jobs.to_string() },
-        run.wall_time_s,
-        match &opts.models {
-            Models::Fmus(d) => format!("FMUs from {} through FMI 2.0 (Rust master)", d.display()),
-            Models::InProcess => "in-process (no FMI) where a twin exists".into(),
-        }
+        "{}\n",
+        run_line(
+            run.outcomes.len(),
+            run.failures.len(),
+            opts.seed,
+            opts.jobs,
+            run.wall_time_s,
+            &opts.models,
+            " where a twin exists"
+        )
     );
     let _ = writeln!(r, "## What was run\n");
     let _ = writeln!(

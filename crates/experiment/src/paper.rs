@@ -3,12 +3,11 @@
 //! report.md).
 
 use crate::controller::ControllerChoice;
-use crate::runner::{run_plan, TrialFailure};
+use crate::runner::{run_split, PlanRun};
 use crate::setup::{self, trial_seed, Condition};
 use crate::trial::{Models, Signature, TrialOutcome, TrialSpec};
 use crate::write::{write_outputs, Outputs};
 use std::path::PathBuf;
-use std::time::Instant;
 
 /// Options of `pulsr-sim experiment paper`.
 #[derive(Debug, Clone)]
@@ -100,42 +99,26 @@ impl PaperOptions {
 }
 
 /// What a run of the experiment produced.
-#[derive(Debug)]
-pub struct PaperRun {
-    pub outcomes: Vec<TrialOutcome>,
-    pub failures: Vec<TrialFailure>,
-    pub wall_time_s: f64,
-}
+pub type PaperRun = PlanRun;
 
 /// Runs the experiment and writes its outputs; failed trials are listed in the result (and
 /// in the report), the others are still written.
 pub fn run_paper(opts: &PaperOptions) -> Result<PaperRun, String> {
     opts.check()?;
-    std::fs::create_dir_all(&opts.out)
-        .map_err(|e| format!("cannot create output directory {}: {e}", opts.out.display()))?;
-    let start = Instant::now();
-    let plan = opts.plan();
-    let results = run_plan(&plan, &opts.models, opts.jobs, opts.progress)?;
-    let mut outcomes = Vec::new();
-    let mut failures = Vec::new();
-    for r in results {
-        match r {
-            Ok(o) => outcomes.push(o),
-            Err(f) => failures.push(f),
-        }
-    }
-    let wall_time_s = start.elapsed().as_secs_f64();
+    let run = run_split(
+        &opts.out,
+        &opts.plan(),
+        &opts.models,
+        opts.jobs,
+        opts.progress,
+    )?;
     write_outputs(&Outputs {
         opts,
-        outcomes: &outcomes,
-        failures: &failures,
-        wall_time_s,
+        outcomes: &run.outcomes,
+        failures: &run.failures,
+        wall_time_s: run.wall_time_s,
     })?;
-    Ok(PaperRun {
-        outcomes,
-        failures,
-        wall_time_s,
-    })
+    Ok(run)
 }
 
 /// Mean of a signature field over the outcomes of one condition and subject.

@@ -97,3 +97,36 @@ pub fn run_plan(
     bar.finish_and_clear();
     Ok(results)
 }
+
+/// The trials of a plan that ran and those that failed, in plan order, and the wall time.
+#[derive(Debug)]
+pub struct PlanRun {
+    pub outcomes: Vec<TrialOutcome>,
+    pub failures: Vec<TrialFailure>,
+    pub wall_time_s: f64,
+}
+
+/// Creates `out`, runs `plan` like [`run_plan`] and splits the results.
+pub fn run_split(
+    out: &std::path::Path,
+    plan: &[TrialSpec],
+    models: &Models,
+    jobs: usize,
+    progress: bool,
+) -> Result<PlanRun, String> {
+    std::fs::create_dir_all(out)
+        .map_err(|e| format!("cannot create output directory {}: {e}", out.display()))?;
+    let start = std::time::Instant::now();
+    let (mut outcomes, mut failures) = (Vec::new(), Vec::new());
+    for r in run_plan(plan, models, jobs, progress)? {
+        match r {
+            Ok(o) => outcomes.push(o),
+            Err(f) => failures.push(f),
+        }
+    }
+    Ok(PlanRun {
+        outcomes,
+        failures,
+        wall_time_s: start.elapsed().as_secs_f64(),
+    })
+}

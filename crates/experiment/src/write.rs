@@ -315,17 +315,16 @@ fn report_md(o: &Outputs<'_>, anova: &serde_json::Value, figures: &FigureList) -
     let _ = writeln!(r, "# The paper's experiment, rerun\n");
     let _ = writeln!(
         r,
-        "pulsr-sim {} · {} trials ({} failed) · master seed {} · jobs {} · wall time {:.1} s · models: {}\n",
-        env!("CARGO_PKG_VERSION"),
-        o.outcomes.len() + o.failures.len(),
-        o.failures.len(),
-        opts.seed,
-        if opts.jobs == 0 { "all cores".to_string() } else { opts.jobs.to_string() },
-        o.wall_time_s,
-        match &opts.models {
-            Models::Fmus(d) => format!("FMUs from {} through FMI 2.0 (Rust master)", d.display()),
-            Models::InProcess => "in-process (no FMI)".into(),
-        }
+        "{}\n",
+        run_line(
+            o.outcomes.len(),
+            o.failures.len(),
+            opts.seed,
+            opts.jobs,
+            o.wall_time_s,
+            &opts.models,
+            ""
+        )
     );
     let _ = writeln!(r, "## What was run\n");
     let _ = writeln!(
@@ -645,4 +644,30 @@ fn findings(o: &Outputs<'_>) -> Vec<String> {
         out.push("Weakness shows no systematic pattern: not tested (the three weakness levels were not all run).".into());
     }
     out
+}
+
+/// The report's run line: version, trials, seed, jobs, wall time and where the models ran
+/// (`twin_note` is appended to the in-process label).
+pub fn run_line(
+    done: usize,
+    failed: usize,
+    seed: u64,
+    jobs: usize,
+    wall_time_s: f64,
+    models: &Models,
+    twin_note: &str,
+) -> String {
+    format!(
+        "pulsr-sim {} · {} trials ({} failed) · master seed {} · jobs {} · wall time {:.1} s · models: {}",
+        env!("CARGO_PKG_VERSION"),
+        done + failed,
+        failed,
+        seed,
+        if jobs == 0 { "all cores".to_string() } else { jobs.to_string() },
+        wall_time_s,
+        match models {
+            Models::Fmus(d) => format!("FMUs from {} through FMI 2.0 (Rust master)", d.display()),
+            Models::InProcess => format!("in-process (no FMI){twin_note}"),
+        }
+    )
 }
