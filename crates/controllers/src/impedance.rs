@@ -36,7 +36,8 @@
 //! flagged.
 
 use crate::controller::{Controller, ControllerInput, ControllerOutput};
-use crate::robot_model::{mat_t_vec, mat_vec, solve2, Mat2, RobotModel};
+use crate::robot_model::{mat_t_vec, mat_vec, Mat2, RobotModel};
+use crate::task_space::{damped_solve, observe_joints};
 use serde::{Deserialize, Serialize};
 
 /// Operating mode of the impedance controller (paper section 3.2).
@@ -218,62 +219,23 @@ impl ImpedanceController {
     /// Solves J x = rhs, with a damped least-squares inverse near the singularity.
     #[inline]
     fn solve_jacobian(&mut self, jac: &Mat2, rhs: [f64; 2], sphi: f64) -> [f64; 2] {
-        let s_min = self.gains.singular_sin;
-        if sphi.abs() >= s_min {
-            self.singular = false;
-            if let Some(x) = solve2(jac, rhs) {
-                return x;
-            }
-        }
-        self.singular = true;
-        // x = J^T (J J^T + lambda^2 I)^-1 rhs, lambda^2 growing from 0 at the threshold
         let g = &self.model.geometry;
-        let lambda2 = g.l1 * g.l4 * (s_min - sphi.abs()).max(1e-3);
-        let jjt = [
-            [
-                jac[0][0] * jac[0][0] + jac[0][1] * jac[0][1] + lambda2,
-                jac[0][0] * jac[1][0] + jac[0][1] * jac[1][1],
-            ],
-            [
-                jac[0][0] * jac[1][0] + jac[0][1] * jac[1][1],
-                jac[1][0] * jac[1][0] + jac[1][1] * jac[1][1] + lambda2,
-            ],
-        ];
-        let y = solve2(&jjt, rhs).unwrap_or([0.0; 2]);
-        mat_t_vec(jac, y)
+        let (x, singular) = damped_solve(jac, rhs, sphi, self.gains.singular_sin, g.l1 * g.l4);
+        self.singular = singular;
+        x
     }
 
     /// The joint-state observer: predict with the commanded acceleration, correct with the
     /// encoder angle (alpha-beta gains of a critically damped loop at the bandwidth).
     #[inline]
     fn observe(&mut self, inp: &ControllerInput, dt: f64) -> ([f64; 2], [f64; 2]) {
-        let w = self.gains.observer_bandwidth;
-        let (q, qd) = match self.observer {
-            None => (inp.theta, inp.omega),
-            Some((q, qd)) => {
-                let a = self.qdd_prev;
-                let alpha = (2.0 * w * dt).min(1.0);
-                let beta = (w * dt) * (w * dt);
-                let mut qn = [0.0; 2];
-                let mut qdn = [0.0; 2];
-                for i in 0..2 {
-                    let qp = q[i] + qd[i] * dt + 0.5 * a[i] * dt * dt;
-                    let qdp = qd[i] + a[i] * dt;
-                    let e = inp.theta[i] - qp;
-                    qn[i] = qp + alpha * e;
-                    qdn[i] = qdp + beta / dt * e;
-                }
-                (qn, qdn)
-            }
-        };
-        // a non-finite sample restarts the observer from the measurement
-        let (q, qd) = if q.iter().chain(qd.iter()).all(|v| v.is_finite()) {
-            (q, qd)
-        } else {
-            (inp.theta, inp.omega)
-        };
-        self.observer = Some((q, qd));
-        (q, qd)
+        observe_joints(
+            &mut self.observer,
+            self.qdd_prev,
+            self.gains.observer_bandwidth,
+            inp,
+            dt,
+        )
     }
 
     /// Last commanded joint acceleration (rad/s^2).

@@ -138,59 +138,22 @@ impl TaskSpaceCore {
 
     #[inline]
     fn observe(&mut self, inp: &ControllerInput, dt: f64) -> ([f64; 2], [f64; 2]) {
-        let w = self.gains.observer_bandwidth;
-        let (q, qd) = match self.observer {
-            None => (inp.theta, inp.omega),
-            Some((q, qd)) => {
-                let a = self.qdd_pred;
-                let alpha = (2.0 * w * dt).min(1.0);
-                let beta = (w * dt) * (w * dt);
-                let mut qn = [0.0; 2];
-                let mut qdn = [0.0; 2];
-                for i in 0..2 {
-                    let qp = q[i] + qd[i] * dt + 0.5 * a[i] * dt * dt;
-                    let qdp = qd[i] + a[i] * dt;
-                    let e = inp.theta[i] - qp;
-                    qn[i] = qp + alpha * e;
-                    qdn[i] = qdp + beta / dt * e;
-                }
-                (qn, qdn)
-            }
-        };
-        let (q, qd) = if q.iter().chain(qd.iter()).all(|v| v.is_finite()) {
-            (q, qd)
-        } else {
-            (inp.theta, inp.omega)
-        };
-        self.observer = Some((q, qd));
-        (q, qd)
+        observe_joints(
+            &mut self.observer,
+            self.qdd_pred,
+            self.gains.observer_bandwidth,
+            inp,
+            dt,
+        )
     }
 
     /// Solves J x = rhs, damped near the singularity (same inverse as the impedance law).
     #[inline]
     fn solve_jacobian(&mut self, jac: &Mat2, rhs: [f64; 2], sphi: f64) -> [f64; 2] {
-        let s_min = self.gains.singular_sin;
-        if sphi.abs() >= s_min {
-            self.singular = false;
-            if let Some(x) = solve2(jac, rhs) {
-                return x;
-            }
-        }
-        self.singular = true;
         let g = &self.model.geometry;
-        let lambda2 = g.l1 * g.l4 * (s_min - sphi.abs()).max(1e-3);
-        let jjt = [
-            [
-                jac[0][0] * jac[0][0] + jac[0][1] * jac[0][1] + lambda2,
-                jac[0][0] * jac[1][0] + jac[0][1] * jac[1][1],
-            ],
-            [
-                jac[0][0] * jac[1][0] + jac[0][1] * jac[1][1],
-                jac[1][0] * jac[1][0] + jac[1][1] * jac[1][1] + lambda2,
-            ],
-        ];
-        let y = solve2(&jjt, rhs).unwrap_or([0.0; 2]);
-        mat_t_vec(jac, y)
+        let (x, singular) = damped_solve(jac, rhs, sphi, self.gains.singular_sin, g.l1 * g.l4);
+        self.singular = singular;
+        x
     }
 
     /// Model terms at the last sample: mass matrix, centrifugal and friction torques.
@@ -281,4 +244,73 @@ pub(crate) fn check_range(law: &str, name: &str, v: f64, lo: f64, hi: f64) -> Re
             "{law} gain {name} = {v}: expected a finite value in {lo}..{hi}"
         ))
     }
+}
+
+/// One step of the joint-state observer shared by the model-based laws: predict with the
+/// joint acceleration `qdd` commanded for the period, correct with the encoder angle
+/// (alpha-beta gains of a critically damped loop at bandwidth `w` rad/s). The first sample,
+/// or a non-finite estimate, starts it from the measurement. Returns (q rad, qd rad/s).
+#[inline]
+pub(crate) fn observe_joints(
+    observer: &mut Option<([f64; 2], [f64; 2])>,
+    qdd: [f64; 2],
+    w: f64,
+    inp: &ControllerInput,
+    dt: f64,
+) -> ([f64; 2], [f64; 2]) {
+    let (q, qd) = match *observer {
+        None => (inp.theta, inp.omega),
+        Some((q, qd)) => {
+            let alpha = (2.0 * w * dt).min(1.0);
+            let beta = (w * dt) * (w * dt);
+            let mut qn = [0.0; 2];
+            let mut qdn = [0.0; 2];
+            for i in 0..2 {
+                let qp = q[i] + qd[i] * dt + 0.5 * qdd[i] * dt * dt;
+                let qdp = qd[i] + qdd[i] * dt;
+                let e = inp.theta[i] - qp;
+                qn[i] = qp + alpha * e;
+                qdn[i] = qdp + beta / dt * e;
+            }
+            (qn, qdn)
+        }
+    };
+    let (q, qd) = if q.iter().chain(qd.iter()).all(|v| v.is_finite()) {
+        (q, qd)
+    } else {
+        (inp.theta, inp.omega)
+    };
+    *observer = Some((q, qd));
+    (q, qd)
+}
+
+/// Solves J x = rhs; where |sin phi| of the linkage is below `s_min`, by the damped
+/// least-squares inverse x = J^T (J J^T + lambda^2 I)^-1 rhs with lambda^2 growing from 0 at
+/// the threshold (scaled by `l1_l4`, m^2). Returns x and whether the damped inverse was used.
+#[inline]
+pub(crate) fn damped_solve(
+    jac: &Mat2,
+    rhs: [f64; 2],
+    sphi: f64,
+    s_min: f64,
+    l1_l4: f64,
+) -> ([f64; 2], bool) {
+    if sphi.abs() >= s_min {
+        if let Some(x) = solve2(jac, rhs) {
+            return (x, false);
+        }
+    }
+    let lambda2 = l1_l4 * (s_min - sphi.abs()).max(1e-3);
+    let jjt = [
+        [
+            jac[0][0] * jac[0][0] + jac[0][1] * jac[0][1] + lambda2,
+            jac[0][0] * jac[1][0] + jac[0][1] * jac[1][1],
+        ],
+        [
+            jac[0][0] * jac[1][0] + jac[0][1] * jac[1][1],
+            jac[1][0] * jac[1][0] + jac[1][1] * jac[1][1] + lambda2,
+        ],
+    ];
+    let y = solve2(&jjt, rhs).unwrap_or([0.0; 2]);
+    (mat_t_vec(jac, y), true)
 }

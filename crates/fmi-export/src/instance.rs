@@ -38,6 +38,21 @@ impl Kind {
             VarType::Enumeration { items, .. } => Kind::Enumeration(items.len() as i32),
         }
     }
+    /// Whether a variable of this kind is read and written through `api`'s functions
+    /// (Enumerations through the Integer ones).
+    #[inline]
+    fn same_api(self, api: Kind) -> bool {
+        matches!(
+            (self, api),
+            (Kind::Real, Kind::Real)
+                | (
+                    Kind::Integer | Kind::Enumeration(_),
+                    Kind::Integer | Kind::Enumeration(_)
+                )
+                | (Kind::Boolean, Kind::Boolean)
+                | (Kind::String, Kind::String)
+        )
+    }
     fn api_name(self) -> &'static str {
         match self {
             Kind::Real => "Real",
@@ -267,21 +282,26 @@ impl<M: Model> Instance<M> {
     }
 
     /// Metadata of `vr` for reading through the `api` functions ("Real", "Integer", ...).
+    /// The success path is a table lookup and an enum compare; the messages are built only
+    /// on failure.
     #[inline]
     pub fn readable(&self, fname: &str, vr: u32, api: Kind) -> Result<VarMeta, String> {
-        let m = *self
-            .lookup
-            .get(vr)
-            .ok_or_else(|| format!("{fname}: unknown value reference {vr}"))?;
-        if m.kind.api_name() != api.api_name() {
-            return Err(format!(
-                "{fname}: value reference {vr} ('{}') is a {} variable, not a {}",
-                M::variables()[m.index as usize].name,
-                m.kind.type_name(),
-                api.api_name()
-            ));
+        match self.lookup.get(vr) {
+            Some(m) if m.kind.same_api(api) => Ok(*m),
+            Some(m) => Err(self.wrong_kind(fname, vr, *m, api)),
+            None => Err(unknown_vr(fname, vr)),
         }
-        Ok(m)
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn wrong_kind(&self, fname: &str, vr: u32, m: VarMeta, api: Kind) -> String {
+        format!(
+            "{fname}: value reference {vr} ('{}') is a {} variable, not a {}",
+            M::variables()[m.index as usize].name,
+            m.kind.type_name(),
+            api.api_name()
+        )
     }
 
     /// Metadata of `vr` for writing now: right type, and a causality/variability that may be
@@ -290,28 +310,41 @@ impl<M: Model> Instance<M> {
     #[inline]
     pub fn writable(&self, fname: &str, vr: u32, api: Kind) -> Result<VarMeta, String> {
         let m = self.readable(fname, vr, api)?;
-        let name = || M::variables()[m.index as usize].name.as_str();
-        if m.variability == Variability::Constant {
-            return Err(format!("{fname}: '{}' (vr {vr}) is a constant", name()));
-        }
-        match m.causality {
-            Causality::Input => Ok(m),
-            Causality::Parameter => {
-                if self.phase == Phase::StepComplete && m.variability != Variability::Tunable {
-                    Err(format!(
-                        "{fname}: '{}' (vr {vr}) is a fixed parameter; it can only be set before fmi2ExitInitializationMode",
-                        name()
-                    ))
-                } else {
-                    Ok(m)
+        let ok = m.variability != Variability::Constant
+            && match m.causality {
+                Causality::Input => true,
+                Causality::Parameter => {
+                    self.phase != Phase::StepComplete || m.variability == Variability::Tunable
                 }
-            }
-            c => Err(format!(
-                "{fname}: '{}' (vr {vr}) has causality {c:?} and cannot be set",
-                name()
-            )),
+                _ => false,
+            };
+        if ok {
+            Ok(m)
+        } else {
+            Err(self.not_writable(fname, vr, m))
         }
     }
+
+    #[cold]
+    #[inline(never)]
+    fn not_writable(&self, fname: &str, vr: u32, m: VarMeta) -> String {
+        let name = M::variables()[m.index as usize].name.as_str();
+        if m.variability == Variability::Constant {
+            return format!("{fname}: '{name}' (vr {vr}) is a constant");
+        }
+        match m.causality {
+            Causality::Parameter => format!(
+                "{fname}: '{name}' (vr {vr}) is a fixed parameter; it can only be set before fmi2ExitInitializationMode"
+            ),
+            c => format!("{fname}: '{name}' (vr {vr}) has causality {c:?} and cannot be set"),
+        }
+    }
+}
+
+#[cold]
+#[inline(never)]
+fn unknown_vr(fname: &str, vr: u32) -> String {
+    format!("{fname}: unknown value reference {vr}")
 }
 
 /// Send one message to the host's logger as `logger(env, name, status, category, "%s", msg)`.

@@ -11,6 +11,7 @@ use fmi_export::{
 use pulsr_arm::model::RESOURCE_FILE_NAME;
 use pulsr_arm::{ArmModel, Subject, Target, VirtualArm, DEFAULT_SHOULDER, SUBJECT_NAMES};
 use serde::{Deserialize, Serialize};
+use std::cell::Cell;
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
@@ -378,6 +379,12 @@ pub struct ArmFmu {
     arm: VirtualArm,
     /// Maps the FMU's muscle order (the shipped model's) onto the loaded model's.
     order: Vec<usize>,
+    /// Hand position and velocity (m, m/s, table frame) of the current arm state, computed
+    /// on the first read after a change: the four hand outputs share one forward-kinematics
+    /// evaluation instead of two trig-heavy evaluations each. Cleared by every `&mut`
+    /// model call; not serialised (a restored state recomputes it).
+    #[serde(skip)]
+    hand_cache: Cell<Option<[f64; 4]>>,
 }
 
 fn param_index(name: &str) -> usize {
@@ -496,6 +503,18 @@ impl ArmFmu {
     pub fn arm(&self) -> &VirtualArm {
         &self.arm
     }
+
+    /// [hand_x, hand_y, hand_vx, hand_vy] of the current state (cached, see `hand_cache`).
+    #[inline]
+    fn hand_outputs(&self) -> [f64; 4] {
+        if let Some(h) = self.hand_cache.get() {
+            return h;
+        }
+        let (p, v) = (self.arm.hand(), self.arm.hand_velocity());
+        let h = [p[0], p[1], v[0], v[1]];
+        self.hand_cache.set(Some(h));
+        h
+    }
 }
 
 impl Model for ArmFmu {
@@ -526,6 +545,7 @@ impl Model for ArmFmu {
             arm: VirtualArm::new(ArmModel::default_model(), Subject::Unimpaired.params(), 1)
                 .map_err(|e| e.to_string())?,
             order: (0..muscle_names().len()).collect(),
+            hand_cache: Cell::new(None),
         };
         let (arm, order) = f.build()?;
         f.arm = arm;
@@ -534,6 +554,7 @@ impl Model for ArmFmu {
     }
 
     fn enter_initialization(&mut self, start_time: f64) -> ModelResult<()> {
+        self.hand_cache.set(None);
         self.start_time = start_time;
         let (arm, order) = self.build()?;
         self.arm = arm;
@@ -542,6 +563,7 @@ impl Model for ArmFmu {
     }
 
     fn exit_initialization(&mut self) -> ModelResult<()> {
+        self.hand_cache.set(None);
         let t0 = self.arm.time();
         let tg = self.target();
         self.arm
@@ -550,6 +572,7 @@ impl Model for ArmFmu {
     }
 
     fn do_step(&mut self, _t: f64, h: f64) -> ModelResult<()> {
+        self.hand_cache.set(None);
         if !(h > 0.0 && h.is_finite()) {
             return Err(format!("do_step: communication step must be > 0, got {h}"));
         }
@@ -575,10 +598,7 @@ impl Model for ArmFmu {
             }
             v if (VR_OUTPUT0..VR_OUTPUT0 + OUTPUTS.len() as u32).contains(&v) => {
                 Ok(match v - VR_OUTPUT0 {
-                    0 => a.hand()[0],
-                    1 => a.hand()[1],
-                    2 => a.hand_velocity()[0],
-                    3 => a.hand_velocity()[1],
+                    k @ 0..=3 => self.hand_outputs()[k as usize],
                     4 => a.q()[0],
                     5 => a.q()[1],
                     6 => a.qd()[0],
@@ -604,6 +624,7 @@ impl Model for ArmFmu {
     }
 
     fn set_real(&mut self, vr: u32, value: f64) -> ModelResult<()> {
+        self.hand_cache.set(None);
         if !value.is_finite() {
             return Err(format!(
                 "value reference {vr}: value must be finite, got {value}"
@@ -633,6 +654,7 @@ impl Model for ArmFmu {
     }
 
     fn set_integer(&mut self, vr: u32, value: i32) -> ModelResult<()> {
+        self.hand_cache.set(None);
         match vr {
             VR_SUBJECT => {
                 if !(1..=SUBJECT_NAMES.len() as i32).contains(&value) {
@@ -661,6 +683,7 @@ impl Model for ArmFmu {
     }
 
     fn set_string(&mut self, vr: u32, value: &str) -> ModelResult<()> {
+        self.hand_cache.set(None);
         match vr {
             VR_MODEL_FILE => {
                 self.model_file = value.to_string();
