@@ -215,15 +215,12 @@ fn inverse_kinematics_closed_form_and_weighted_least_squares() {
 }
 
 fn python() -> Option<String> {
-    if let Ok(p) = std::env::var("PULSR_PYTHON") {
-        return Some(p);
-    }
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
-    for p in [
-        root.join(".venv/bin/python"),
-        "/tmp/venv/bin/python".into(),
-        "python3".into(),
-    ] {
+    let env = std::env::var_os("PULSR_PYTHON").map(std::path::PathBuf::from);
+    for p in env
+        .into_iter()
+        .chain([root.join(".venv/bin/python"), "python3".into()])
+    {
         let ok = std::process::Command::new(&p)
             .args(["-c", "import opensim"])
             .output()

@@ -10,12 +10,12 @@ use std::collections::{BTreeMap, HashMap};
 use std::time::{Duration, Instant};
 
 /// The Real variables read from one unit after each step (connection sources and recorded
-/// variables), with their values now and at the start of the current macro step.
+/// variables). Their values live in the simulation's flat `now`/`start` buffers at
+/// `off..off + vrs.len()`, so that the hot loops index one slice.
 #[derive(Debug, Default)]
 struct Reads {
     vrs: Vec<u32>,
-    now: Vec<f64>,
-    start: Vec<f64>,
+    off: usize,
 }
 
 /// The Real inputs of one unit and where each comes from.
@@ -24,8 +24,10 @@ struct Inputs {
     vrs: Vec<u32>,
     /// Values last applied.
     vals: Vec<f64>,
-    /// (source unit, index into its `Reads`).
-    src: Vec<(usize, usize)>,
+    /// Index of each source value in the flat `now`/`start` buffers.
+    src: Vec<usize>,
+    /// Source unit of each input (initialization needs to know who has exited).
+    src_unit: Vec<usize>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -53,9 +55,12 @@ pub struct Simulation {
     order: Vec<usize>,
     algo: Algo,
     reads: Vec<Reads>,
+    /// Every unit's read values now, and at the start of the current macro step.
+    now: Vec<f64>,
+    start: Vec<f64>,
     inputs: Vec<Inputs>,
-    /// (unit, index into its Reads) of each recorded column.
-    recorded: Vec<(usize, usize)>,
+    /// Index into `now` of each recorded column.
+    recorded: Vec<usize>,
     recording: Recording,
     t0: f64,
     h: f64,
@@ -339,6 +344,9 @@ impl Simulation {
         // Connections and recorded variables become read slots.
         let mut reads: Vec<Reads> = (0..units.len()).map(|_| Reads::default()).collect();
         let mut inputs: Vec<Inputs> = (0..units.len()).map(|_| Inputs::default()).collect();
+        // (unit, index into its Reads) of each input's source and each recorded column,
+        // made flat once every unit's read list is complete.
+        let mut input_src: Vec<Vec<(usize, usize)>> = vec![Vec::new(); units.len()];
         let slot = |reads: &mut Vec<Reads>, u: usize, vr: u32| -> usize {
             let r = &mut reads[u];
             match r.vrs.iter().position(|&x| x == vr) {
@@ -414,7 +422,7 @@ impl Simulation {
             let inp = &mut inputs[du];
             inp.vrs.push(dvr);
             inp.vals.push(0.0);
-            inp.src.push((su, si));
+            input_src[du].push((su, si));
         }
         let mut recorded = Vec::with_capacity(desc.record.len());
         for full in &desc.record {
@@ -428,10 +436,19 @@ impl Simulation {
             let vr = v.value_reference;
             recorded.push((u, slot(&mut reads, u, vr)));
         }
+        let mut n_reads = 0;
         for r in &mut reads {
-            r.now = vec![0.0; r.vrs.len()];
-            r.start = vec![0.0; r.vrs.len()];
+            r.off = n_reads;
+            n_reads += r.vrs.len();
         }
+        for (inp, pairs) in inputs.iter_mut().zip(&input_src) {
+            inp.src = pairs.iter().map(|&(u, i)| reads[u].off + i).collect();
+            inp.src_unit = pairs.iter().map(|&(u, _)| u).collect();
+        }
+        let recorded: Vec<usize> = recorded
+            .iter()
+            .map(|&(u, i): &(usize, usize)| reads[u].off + i)
+            .collect();
         let rows = (n_steps / desc.record_every as u64) as usize + 2;
         let recording = Recording::with_capacity(desc.record.clone(), rows);
         let n_units = units.len();
@@ -441,6 +458,8 @@ impl Simulation {
             order,
             algo,
             reads,
+            now: vec![0.0; n_reads],
+            start: vec![0.0; n_reads],
             inputs,
             recorded,
             recording,
@@ -514,9 +533,10 @@ impl Simulation {
     }
 
     fn read_unit(&mut self, u: usize) -> Result<()> {
-        let r = &mut self.reads[u];
+        let r = &self.reads[u];
         if !r.vrs.is_empty() {
-            self.units[u].get_reals(&r.vrs, &mut r.now)?;
+            let now = &mut self.now[r.off..r.off + r.vrs.len()];
+            self.units[u].get_reals(&r.vrs, now)?;
         }
         Ok(())
     }
@@ -528,12 +548,18 @@ impl Simulation {
         if inp.vrs.is_empty() {
             return Ok(());
         }
-        for (val, &(su, si)) in inp.vals.iter_mut().zip(&inp.src) {
-            let r = &self.reads[su];
-            *val = match hold {
-                None | Some(InputHold::End) => r.now[si],
-                Some(InputHold::Mean) => 0.5 * (r.start[si] + r.now[si]),
-            };
+        let (now, start) = (&self.now, &self.start);
+        match hold {
+            None | Some(InputHold::End) => {
+                for (val, &i) in inp.vals.iter_mut().zip(&inp.src) {
+                    *val = now[i];
+                }
+            }
+            Some(InputHold::Mean) => {
+                for (val, &i) in inp.vals.iter_mut().zip(&inp.src) {
+                    *val = 0.5 * (start[i] + now[i]);
+                }
+            }
         }
         self.units[u].set_reals(&inp.vrs, &inp.vals)
     }
@@ -546,8 +572,8 @@ impl Simulation {
         let inp = &mut self.inputs[u];
         let mut vrs = Vec::with_capacity(inp.vrs.len());
         let mut vals = Vec::with_capacity(inp.vrs.len());
-        for (k, &(su, si)) in inp.src.iter().enumerate() {
-            let v = self.reads[su].now[si];
+        for (k, (&i, &su)) in inp.src.iter().zip(&inp.src_unit).enumerate() {
+            let v = self.now[i];
             inp.vals[k] = v;
             if v.is_finite() || exited[su] {
                 vrs.push(inp.vrs[k]);
@@ -573,9 +599,9 @@ impl Simulation {
     }
 
     fn record_row(&mut self, t: f64) {
-        let reads = &self.reads;
+        let now = &self.now;
         self.recording
-            .push_row(t, self.recorded.iter().map(|&(u, i)| reads[u].now[i]));
+            .push_row(t, self.recorded.iter().map(|&i| now[i]));
     }
 
     /// setup_experiment and the initialization protocol: all units enter initialization;
@@ -668,9 +694,7 @@ impl Simulation {
         max_iterations: usize,
         hold: InputHold,
     ) -> Result<()> {
-        for r in &mut self.reads {
-            r.start.copy_from_slice(&r.now);
-        }
+        self.start.copy_from_slice(&self.now);
         for u in &mut self.units {
             u.get_state()?;
         }
@@ -691,11 +715,10 @@ impl Simulation {
             // Fixed-point residual: inputs applied vs inputs the new outputs call for.
             residual = 0.0;
             for inp in &self.inputs {
-                for (val, &(su, si)) in inp.vals.iter().zip(&inp.src) {
-                    let r = &self.reads[su];
+                for (val, &i) in inp.vals.iter().zip(&inp.src) {
                     let want = match hold {
-                        InputHold::End => r.now[si],
-                        InputHold::Mean => 0.5 * (r.start[si] + r.now[si]),
+                        InputHold::End => self.now[i],
+                        InputHold::Mean => 0.5 * (self.start[i] + self.now[i]),
                     };
                     residual = residual.max((val - want).abs() / want.abs().max(1.0));
                 }
