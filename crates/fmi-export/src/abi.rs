@@ -470,9 +470,14 @@ pub unsafe fn get_real<M: Model>(
                 return inst.error("fmi2GetReal: vr[] or value[] is NULL");
             };
             for (&r, o) in vrs.iter().zip(out.iter_mut()) {
-                let res = inst
-                    .readable("fmi2GetReal", r, Kind::Real)
-                    .and_then(|_| inst.model.get_real(r));
+                // Fast path: a Real variable (one table byte); otherwise the full check,
+                // which explains the refusal.
+                let res = if inst.lookup.fast_get_real(r) {
+                    inst.model.get_real(r)
+                } else {
+                    inst.readable("fmi2GetReal", r, Kind::Real)
+                        .and_then(|_| inst.model.get_real(r))
+                };
                 match res {
                     Ok(v) => *o = v,
                     Err(e) => return inst.error(&e),
@@ -495,8 +500,12 @@ pub unsafe fn set_real<M: Model>(
                 return inst.error("fmi2SetReal: vr[] or value[] is NULL");
             };
             for (&r, &v) in vrs.iter().zip(vals) {
-                if let Err(e) = inst.writable("fmi2SetReal", r, Kind::Real) {
-                    return inst.error(&e);
+                // Fast path: a Real input, settable in every phase fmi2SetReal is legal in
+                // (one table byte); otherwise the full causality/variability/phase check.
+                if !inst.lookup.fast_set_real(r) {
+                    if let Err(e) = inst.writable("fmi2SetReal", r, Kind::Real) {
+                        return inst.error(&e);
+                    }
                 }
                 if !v.is_finite() {
                     let name =

@@ -82,8 +82,16 @@ pub(crate) struct VarMeta {
 pub(crate) struct VarLookup {
     meta: Vec<VarMeta>,
     dense: Vec<u32>, // vr -> index + 1, 0 = none
+    /// vr -> `FAST_*` bits (dense case only): the hot get/set paths test one byte and fall
+    /// back to the full checks (and their messages) when the bit is not set.
+    fast: Vec<u8>,
     sorted: Vec<(u32, u32)>,
 }
+
+/// A Real variable: `fmi2GetReal` may read it whenever getting is legal.
+const FAST_GET_REAL: u8 = 1;
+/// A non-constant Real input: `fmi2SetReal` may write it whenever setting is legal.
+const FAST_SET_REAL: u8 = 2;
 
 impl VarLookup {
     pub fn new(vars: &[Variable]) -> VarLookup {
@@ -99,11 +107,21 @@ impl VarLookup {
             .collect();
         let max = vars.iter().map(|v| v.value_reference).max().unwrap_or(0);
         let mut dense = Vec::new();
+        let mut fast = Vec::new();
         let mut sorted = Vec::new();
         if max < 65536 {
             dense = vec![0; max as usize + 1];
+            fast = vec![0; max as usize + 1];
             for (i, v) in vars.iter().enumerate() {
                 dense[v.value_reference as usize] = i as u32 + 1;
+                let m = &meta[i];
+                if m.kind == Kind::Real {
+                    let mut f = FAST_GET_REAL;
+                    if m.causality == Causality::Input && m.variability != Variability::Constant {
+                        f |= FAST_SET_REAL;
+                    }
+                    fast[v.value_reference as usize] = f;
+                }
             }
         } else {
             sorted = vars
@@ -116,8 +134,26 @@ impl VarLookup {
         VarLookup {
             meta,
             dense,
+            fast,
             sorted,
         }
+    }
+
+    /// Whether `vr` is a Real variable (false also when unknown or not in the dense table).
+    #[inline]
+    pub fn fast_get_real(&self, vr: u32) -> bool {
+        self.fast
+            .get(vr as usize)
+            .is_some_and(|&f| f & FAST_GET_REAL != 0)
+    }
+
+    /// Whether `vr` is a non-constant Real input (false otherwise, or when not in the dense
+    /// table).
+    #[inline]
+    pub fn fast_set_real(&self, vr: u32) -> bool {
+        self.fast
+            .get(vr as usize)
+            .is_some_and(|&f| f & FAST_SET_REAL != 0)
     }
 
     #[inline]
@@ -273,6 +309,12 @@ impl<M: Model> Instance<M> {
         if mask & self.phase.bit() != 0 {
             return true;
         }
+        self.refuse(fname, mask)
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn refuse(&self, fname: &str, mask: u16) -> bool {
         self.error(&format!(
             "{fname}: illegal call in state {} (allowed in: {})",
             self.phase.name(),

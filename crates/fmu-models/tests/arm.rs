@@ -162,3 +162,43 @@ fn state_clone_and_serde_round_trip_continue_identically() {
 fn postcard_like(f: &ArmFmu) -> String {
     serde_json::to_string(f).unwrap()
 }
+
+/// The hand outputs are computed once per state and cached: after every step, a restore
+/// of an earlier state and a deserialisation they must equal the arm's own kinematics bit
+/// for bit (a stale cache would show the previous state's hand).
+#[test]
+fn hand_outputs_follow_the_state_through_steps_and_restores() {
+    let hand = |f: &ArmFmu| {
+        ["hand_x", "hand_y", "hand_vx", "hand_vy"].map(|n| f.get_real(vr(n)).unwrap().to_bits())
+    };
+    let truth = |f: &ArmFmu| {
+        let (p, v) = (f.arm().hand(), f.arm().hand_velocity());
+        [p[0], p[1], v[0], v[1]].map(f64::to_bits)
+    };
+    let mut f = ArmFmu::instantiate(&ctx(None)).unwrap();
+    f.enter_initialization(0.0).unwrap();
+    set_target(&mut f, [0.02, 0.40], [0.05, 0.1]);
+    let _ = hand(&f); // fill the cache before initialisation moves the arm
+    f.exit_initialization().unwrap();
+    assert_eq!(hand(&f), truth(&f));
+    let saved = f.clone();
+    let early = hand(&f);
+    for k in 0..30 {
+        let before = hand(&f);
+        f.do_step(k as f64 * 1e-3, 1e-3).unwrap();
+        assert_eq!(hand(&f), truth(&f), "step {k}");
+        assert_ne!(hand(&f), before, "step {k}: the hand moved");
+    }
+    // Restoring the early state (as fmi2SetFMUstate does) brings its hand back.
+    let late = hand(&f);
+    f.clone_from(&saved);
+    assert_eq!(hand(&f), early);
+    assert_eq!(hand(&f), truth(&f));
+    // A deserialised copy (no cache serialised) recomputes the same values.
+    for k in 0..30 {
+        f.do_step(k as f64 * 1e-3, 1e-3).unwrap();
+    }
+    assert_eq!(hand(&f), late);
+    let g: ArmFmu = serde_json::from_str(&postcard_like(&f)).unwrap();
+    assert_eq!(hand(&g), late);
+}
