@@ -28,26 +28,23 @@ pub enum Which {
     Controllers(ControllersArgs),
 }
 
+/// Options shared by every experiment.
 #[derive(Debug, Args)]
-pub struct ControllersArgs {
+pub struct CommonArgs {
     /// Output directory (created if missing).
     #[arg(long, value_name = "DIR")]
     pub out: PathBuf,
-    /// Controllers to compare (comma-separated): built-in laws (fml, impedance, tc, at,
-    /// admittance, aan, path, pd) and/or controller FMUs (PATH.fmu, wired with pulsr.fmu in
-    /// external mode). Default: fml, impedance, admittance, aan, path, pd.
-    #[arg(long, value_delimiter = ',', value_name = "NAME|PATH.fmu,...")]
-    pub controllers: Vec<String>,
     /// Master seed: every trial's seed derives from it, the subject and the trial number.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
     /// Worker threads; 0 uses all cores. Results are identical for any number of jobs.
     #[arg(long, default_value_t = 0)]
     pub jobs: usize,
-    /// Trials per subject and controller.
+    /// Trials per subject and condition (or controller).
     #[arg(long, default_value_t = 10)]
     pub trials: u32,
-    /// Subjects to run (comma-separated). Default: all seven.
+    /// Subjects to run (comma-separated). Default: all seven (unimpaired, weakness-mild,
+    /// weakness-moderate, weakness-severe, spasticity, flexion-synergy, extension-synergy).
     #[arg(long, value_delimiter = ',')]
     pub subjects: Vec<String>,
     /// Revolutions of the ellipse per trial (5 s each).
@@ -66,40 +63,48 @@ pub struct ControllersArgs {
     pub quiet: bool,
 }
 
+impl CommonArgs {
+    fn fmu_dir(&self) -> PathBuf {
+        self.fmu_dir
+            .clone()
+            .unwrap_or_else(pulsr_experiment::trial::default_fmu_dir)
+    }
+
+    fn models(&self) -> Models {
+        if self.in_process {
+            Models::InProcess
+        } else {
+            Models::Fmus(self.fmu_dir())
+        }
+    }
+
+    fn subjects_or(&self, default: Vec<String>) -> Vec<String> {
+        if self.subjects.is_empty() {
+            default
+        } else {
+            self.subjects.clone()
+        }
+    }
+}
+
+#[derive(Debug, Args)]
+pub struct ControllersArgs {
+    #[command(flatten)]
+    pub common: CommonArgs,
+    /// Controllers to compare (comma-separated): built-in laws (fml, impedance, tc, at,
+    /// admittance, aan, path, pd) and/or controller FMUs (PATH.fmu, wired with pulsr.fmu in
+    /// external mode). Default: fml, impedance, admittance, aan, path, pd.
+    #[arg(long, value_delimiter = ',', value_name = "NAME|PATH.fmu,...")]
+    pub controllers: Vec<String>,
+}
+
 #[derive(Debug, Args)]
 pub struct PaperArgs {
-    /// Output directory (created if missing).
-    #[arg(long, value_name = "DIR")]
-    pub out: PathBuf,
-    /// Master seed: every trial's seed derives from it, the subject and the trial number.
-    #[arg(long, default_value_t = 1)]
-    pub seed: u64,
-    /// Worker threads; 0 uses all cores. Results are identical for any number of jobs.
-    #[arg(long, default_value_t = 0)]
-    pub jobs: usize,
-    /// Trials per subject and condition.
-    #[arg(long, default_value_t = 10)]
-    pub trials: u32,
-    /// Subjects to run (comma-separated). Default: all seven (unimpaired, weakness-mild,
-    /// weakness-moderate, weakness-severe, spasticity, flexion-synergy, extension-synergy).
-    #[arg(long, value_delimiter = ',')]
-    pub subjects: Vec<String>,
+    #[command(flatten)]
+    pub common: CommonArgs,
     /// Conditions to run (comma-separated: fml, tc, tc-long-links). Default: all three.
     #[arg(long, value_delimiter = ',')]
     pub conditions: Vec<String>,
-    /// Revolutions of the ellipse per trial (5 s each).
-    #[arg(long, default_value_t = pulsr_experiment::setup::LAPS)]
-    pub laps: f64,
-    /// Directory holding trajectory.fmu, arm.fmu and pulsr.fmu (from scripts/build-fmus).
-    /// Default: $CARGO_TARGET_DIR/fmus or target/fmus.
-    #[arg(long, value_name = "DIR")]
-    pub fmu_dir: Option<PathBuf>,
-    /// Run the models in-process (no FMI) instead of through the FMUs.
-    #[arg(long)]
-    pub in_process: bool,
-    /// Hide the progress bar.
-    #[arg(long)]
-    pub quiet: bool,
     /// Run every condition with this controller instead of its own impedance mode: a
     /// built-in law (fml, impedance, tc, at, admittance, aan, path, pd) or a controller FMU
     /// (PATH.fmu) with pulsr.fmu in external mode. trials.csv then has a controller column.
@@ -115,22 +120,15 @@ pub fn execute(args: &ExperimentArgs) -> Result<(), String> {
 }
 
 fn paper(a: &PaperArgs) -> Result<(), String> {
-    let fmu_dir = a
-        .fmu_dir
-        .clone()
-        .unwrap_or_else(pulsr_experiment::trial::default_fmu_dir);
-    let mut opts = PaperOptions::paper(a.out.clone(), fmu_dir);
-    opts.seed = a.seed;
-    opts.jobs = a.jobs;
-    opts.trials = a.trials;
-    opts.laps = a.laps;
-    opts.progress = !a.quiet;
-    if a.in_process {
-        opts.models = Models::InProcess;
-    }
-    if !a.subjects.is_empty() {
-        opts.subjects = a.subjects.clone();
-    }
+    let c = &a.common;
+    let mut opts = PaperOptions::paper(c.out.clone(), c.fmu_dir());
+    opts.seed = c.seed;
+    opts.jobs = c.jobs;
+    opts.trials = c.trials;
+    opts.laps = c.laps;
+    opts.progress = !c.quiet;
+    opts.models = c.models();
+    opts.subjects = c.subjects_or(opts.subjects);
     if !a.conditions.is_empty() {
         opts.conditions = a
             .conditions
@@ -151,22 +149,15 @@ fn paper(a: &PaperArgs) -> Result<(), String> {
 }
 
 fn controllers(a: &ControllersArgs) -> Result<(), String> {
-    let fmu_dir = a
-        .fmu_dir
-        .clone()
-        .unwrap_or_else(pulsr_experiment::trial::default_fmu_dir);
-    let mut opts = ControllersOptions::full(a.out.clone(), fmu_dir);
-    opts.seed = a.seed;
-    opts.jobs = a.jobs;
-    opts.trials = a.trials;
-    opts.laps = a.laps;
-    opts.progress = !a.quiet;
-    if a.in_process {
-        opts.models = Models::InProcess;
-    }
-    if !a.subjects.is_empty() {
-        opts.subjects = a.subjects.clone();
-    }
+    let c = &a.common;
+    let mut opts = ControllersOptions::full(c.out.clone(), c.fmu_dir());
+    opts.seed = c.seed;
+    opts.jobs = c.jobs;
+    opts.trials = c.trials;
+    opts.laps = c.laps;
+    opts.progress = !c.quiet;
+    opts.models = c.models();
+    opts.subjects = c.subjects_or(opts.subjects);
     if !a.controllers.is_empty() {
         opts.controllers = a
             .controllers

@@ -152,9 +152,16 @@ fn fit_conic(pts: &[(f64, f64)]) -> ([f64; 5], f64) {
 }
 
 fn trajectory_fmu() -> PathBuf {
+    // PULSR_FMU_DIR, else $CARGO_TARGET_DIR/fmus, else target/fmus (as scripts/build-fmus)
     let p = std::env::var_os("PULSR_FMU_DIR")
         .map(PathBuf::from)
-        .unwrap_or_else(|| repo().join("target/fmus"))
+        .unwrap_or_else(|| {
+            std::env::var_os("CARGO_TARGET_DIR")
+                .map(PathBuf::from)
+                .map(|t| if t.is_absolute() { t } else { repo().join(t) })
+                .unwrap_or_else(|| repo().join("target"))
+                .join("fmus")
+        })
         .join("trajectory.fmu");
     assert!(
         p.is_file(),
