@@ -85,7 +85,10 @@ impl Ellipse {
                     let f = cum[j] + gl(t0, th) - s;
                     let step = f / g(th);
                     th -= step;
-                    if step.abs() < 1e-16 {
+                    // Converged to rounding: steps of an ulp or two (an absolute 1e-16 is
+                    // below one ulp of theta > 0.5 and never reached, which ran all 50
+                    // iterations and made the table cost ~7 ms).
+                    if step.abs() <= 4.0 * f64::EPSILON * th.abs().max(1.0) {
                         break;
                     }
                 }
