@@ -67,20 +67,13 @@ impl ControllersOptions {
     /// Checks names, ranges and every controller FMU's interface (loaded once here, before
     /// any trial runs), naming the bad input.
     pub fn check(&self) -> Result<(), String> {
-        for s in &self.subjects {
-            if !setup::SUBJECTS.contains(&s.as_str()) {
-                return Err(format!(
-                    "unknown subject '{s}': expected one of {}",
-                    setup::SUBJECTS.join(", ")
-                ));
-            }
-        }
-        if self.subjects.is_empty() || self.controllers.is_empty() || self.trials == 0 {
-            return Err("nothing to run: give at least one subject, controller and trial".into());
-        }
-        if !(self.laps > 0.0 && self.laps <= 100.0) {
-            return Err(format!("--laps must be in (0, 100], got {}", self.laps));
-        }
+        setup::check_plan(
+            &self.subjects,
+            "controller",
+            self.controllers.len(),
+            self.trials,
+            self.laps,
+        )?;
         let labels: Vec<String> = self.controllers.iter().map(|c| c.label()).collect();
         for (i, l) in labels.iter().enumerate() {
             if labels[..i].contains(l) {

@@ -53,20 +53,13 @@ impl PaperOptions {
 
     /// Checks names and ranges, naming the bad input.
     pub fn check(&self) -> Result<(), String> {
-        for s in &self.subjects {
-            if !setup::SUBJECTS.contains(&s.as_str()) {
-                return Err(format!(
-                    "unknown subject '{s}': expected one of {}",
-                    setup::SUBJECTS.join(", ")
-                ));
-            }
-        }
-        if self.subjects.is_empty() || self.conditions.is_empty() || self.trials == 0 {
-            return Err("nothing to run: give at least one subject, condition and trial".into());
-        }
-        if !(self.laps > 0.0 && self.laps <= 100.0) {
-            return Err(format!("--laps must be in (0, 100], got {}", self.laps));
-        }
+        setup::check_plan(
+            &self.subjects,
+            "condition",
+            self.conditions.len(),
+            self.trials,
+            self.laps,
+        )?;
         if let Models::Fmus(dir) = &self.models {
             crate::trial::check_fmu_dir(dir)?;
         }

@@ -41,6 +41,35 @@ pub const SUBJECTS: [&str; 7] = [
     "extension-synergy",
 ];
 
+/// Checks what every experiment plan shares: known subject names, at least one subject,
+/// one `what` (condition or controller, `n_what` of them) and one trial, and a lap count in
+/// (0, 100]. Errors name the bad input.
+pub fn check_plan(
+    subjects: &[String],
+    what: &str,
+    n_what: usize,
+    trials: u32,
+    laps: f64,
+) -> Result<(), String> {
+    for s in subjects {
+        if !SUBJECTS.contains(&s.as_str()) {
+            return Err(format!(
+                "unknown subject '{s}': expected one of {}",
+                SUBJECTS.join(", ")
+            ));
+        }
+    }
+    if subjects.is_empty() || n_what == 0 || trials == 0 {
+        return Err(format!(
+            "nothing to run: give at least one subject, {what} and trial"
+        ));
+    }
+    if !(laps > 0.0 && laps <= 100.0) {
+        return Err(format!("--laps must be in (0, 100], got {laps}"));
+    }
+    Ok(())
+}
+
 /// The path of the paper's ellipse as the trajectory crate builds it (for path metrics).
 pub fn ellipse_spec() -> pulsr_trajectory::EllipseSpec {
     pulsr_trajectory::EllipseSpec {
@@ -138,6 +167,21 @@ mod tests {
         assert_ne!(a, trial_seed(1, "spasticity", 0));
         assert_ne!(a, trial_seed(2, "unimpaired", 0));
         assert!(a < (1 << 31));
+    }
+
+    #[test]
+    fn plan_check_names_the_bad_input() {
+        let ok = vec!["unimpaired".to_string()];
+        assert!(check_plan(&ok, "condition", 1, 10, 2.0).is_ok());
+        let e = check_plan(&["nobody".to_string()], "condition", 1, 10, 2.0).unwrap_err();
+        assert!(e.contains("'nobody'") && e.contains("extension-synergy"));
+        assert!(check_plan(&ok, "controller", 0, 10, 2.0)
+            .unwrap_err()
+            .contains("controller"));
+        assert!(check_plan(&ok, "condition", 1, 0, 2.0).is_err());
+        assert!(check_plan(&ok, "condition", 1, 10, 0.0)
+            .unwrap_err()
+            .contains("--laps"));
     }
 
     #[test]
