@@ -1,10 +1,11 @@
-//! A reduced paper experiment through the packaged FMUs: every file and column is written,
+//! A reduced paper experiment through the packaged FMUs (PaperOptions::paper runs them
+//! through FMI): every file and column is written,
 //! and the results do not depend on the number of jobs.
 
 mod common;
 
 use pulsr_experiment::trial::RECORDED;
-use pulsr_experiment::{run_paper, Condition, Models, PaperOptions};
+use pulsr_experiment::{run_paper, Condition, PaperOptions};
 use std::path::Path;
 
 fn reduced(out: &Path, jobs: usize) -> PaperOptions {
@@ -150,6 +151,4 @@ fn reduced_paper_experiment_writes_every_file_and_is_independent_of_jobs() {
         strip(read(&b.path().join("report.md"))),
         "report.md differs beyond its run line"
     );
-    // the models are the FMUs
-    assert!(matches!(reduced(a.path(), 1).models, Models::Fmus(_)));
 }

@@ -7,7 +7,8 @@ use crate::runner::{run_split, PlanRun};
 use crate::setup::{self, trial_seed, Condition};
 use crate::trial::{self, Models, TrialSpec};
 use crate::write::{
-    hand_path, io, mean_sd, planned_polyline, run_line, write_traces_named, FigureList,
+    failures_and_figures_md, hand_path, io, mean_sd, planned_polyline, run_line,
+    write_traces_named, FigureList,
 };
 use pulsr_analysis::plots::{
     save_svg_and_png, ConditionSeries, GroupedBarFigure, TrajectoryFigure, TrajectoryPanel,
@@ -525,20 +526,7 @@ fn report_md(v: &View<'_>, figures: &FigureList) -> String {
     }
     let _ = writeln!(r, "{}", table.to_markdown());
 
-    if !run.failures.is_empty() {
-        let _ = writeln!(r, "## Failed trials\n");
-        for f in &run.failures {
-            let _ = writeln!(r, "- {f}");
-        }
-        let _ = writeln!(r);
-    }
-    let _ = writeln!(r, "## Figures\n");
-    for (caption, stem) in figures {
-        let _ = writeln!(
-            r,
-            "### {caption}\n\n![{caption}]({stem}.png)\n\n([SVG]({stem}.svg))\n"
-        );
-    }
+    failures_and_figures_md(&mut r, &run.failures, figures);
     let _ = writeln!(
         r,
         "## Files\n\n- `trials.csv`: one row per trial (the paper experiment's columns plus `controller`).\n- `traces/CONTROLLER_SUBJECT_NN.csv`: each trial's time series at 100 Hz (the metrics use the full 1 kHz trace).\n- `figures/`: the figures above, PNG and SVG.\n"

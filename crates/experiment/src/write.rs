@@ -487,21 +487,7 @@ fn report_md(o: &Outputs<'_>, anova: &serde_json::Value, figures: &FigureList) -
     }
     let _ = writeln!(r);
 
-    if !o.failures.is_empty() {
-        let _ = writeln!(r, "## Failed trials\n");
-        for f in o.failures {
-            let _ = writeln!(r, "- {f}");
-        }
-        let _ = writeln!(r);
-    }
-
-    let _ = writeln!(r, "## Figures\n");
-    for (caption, stem) in figures {
-        let _ = writeln!(
-            r,
-            "### {caption}\n\n![{caption}]({stem}.png)\n\n([SVG]({stem}.svg))\n"
-        );
-    }
+    failures_and_figures_md(&mut r, o.failures, figures);
     let _ = writeln!(
         r,
         "## Files\n\n- `trials.csv`: one row per trial (metrics).\n- `signatures.csv`: per trial, the measures behind the qualitative findings.\n- `traces/CONDITION_SUBJECT_NN.csv`: each trial's time series at 100 Hz (the metrics use the full 1 kHz trace).\n- `anova.json`: the ANOVA results.\n"
@@ -670,4 +656,23 @@ pub fn run_line(
             Models::InProcess => format!("in-process (no FMI){twin_note}"),
         }
     )
+}
+
+/// Appends the report's "Failed trials" section (when any failed) and its "Figures"
+/// section (each figure as PNG with a link to its SVG).
+pub fn failures_and_figures_md(r: &mut String, failures: &[TrialFailure], figures: &FigureList) {
+    if !failures.is_empty() {
+        let _ = writeln!(r, "## Failed trials\n");
+        for f in failures {
+            let _ = writeln!(r, "- {f}");
+        }
+        let _ = writeln!(r);
+    }
+    let _ = writeln!(r, "## Figures\n");
+    for (caption, stem) in figures {
+        let _ = writeln!(
+            r,
+            "### {caption}\n\n![{caption}]({stem}.png)\n\n([SVG]({stem}.svg))\n"
+        );
+    }
 }
