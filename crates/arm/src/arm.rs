@@ -3,7 +3,7 @@
 
 use crate::history::History;
 use crate::model::ArmModel;
-use crate::muscle::{self, FibreSolve, MuscleSoa, V_MAX};
+use crate::muscle::{self, MuscleSoa, V_MAX};
 use crate::path::PathSoa;
 
 mod simd_loops;
@@ -98,6 +98,10 @@ pub struct VirtualArm {
     /// Decay factor of `a_hat` over one step for the command it was made with.
     decay_hat: Vec<f64>,
     decay_hat_u: Vec<f64>,
+    /// Whether `u_neural` (or `decay_hat_u`) may have changed since `decay_hat` was brought up
+    /// to date: between control ticks it has not, and the cached update would find every
+    /// factor current.
+    hat_stale: bool,
     /// Muscle forces (N): Hill force plus the impedance force of [`crate::impedance`].
     force: Vec<f64>,
     /// Hill (tendon) forces (N), the force the intrinsic stiffness is proportional to.
@@ -159,7 +163,8 @@ pub struct VirtualArm {
     tick_len: Vec<f64>,
     tick_fa: Vec<f64>,
     tick_fp: Vec<f64>,
-    solves: Vec<FibreSolve>,
+    /// Step scratch: the fibre solve's new fibre lengths (L_CEopt); swapped with `x` after it.
+    x_new: Vec<f64>,
     /// The model's muscle constants as arrays, for the vector fibre solve (built with the arm:
     /// `model.consts` is not changed after [`VirtualArm::new`]).
     soa: MuscleSoa,
@@ -167,6 +172,9 @@ pub struct VirtualArm {
     reflex: History,
     /// Spindle-like stretch signals of every muscle (L_CEopt) for the healthy reflexes.
     stretch: History,
+    /// The slots the delayed reads of the histories found last time (see
+    /// [`History::at_hinted`]): sensory, force, spastic reflex, short and long stretch reflex.
+    hints: [usize; 5],
     scratch_h: Vec<f64>,
     scratch_r: Vec<f64>,
     scratch_es: Vec<f64>,
@@ -301,6 +309,7 @@ impl VirtualArm {
             a_hat: vec![0.0; n],
             decay_hat: vec![1.0; n],
             decay_hat_u: vec![-1.0; n],
+            hat_stale: true,
             force: vec![0.0; n],
             force_hill: vec![0.0; n],
             lam: vec![0.0; n],
@@ -343,11 +352,12 @@ impl VirtualArm {
             tick_len: vec![0.0; n],
             tick_fa: vec![0.0; n],
             tick_fp: vec![0.0; n],
-            solves: vec![FibreSolve::default(); n],
+            x_new: vec![0.0; n],
             soa: MuscleSoa::new(&model.consts),
             sensed: History::new(H_W, cap),
             reflex: History::new(2 * n_sp, cap),
             stretch: History::new(n, cap),
+            hints: [0; 5],
             scratch_h: vec![0.0; H_W],
             scratch_r: vec![0.0; 2 * n_sp],
             scratch_es: vec![0.0; n],
@@ -542,6 +552,7 @@ impl VirtualArm {
         }
         self.decay_u.iter_mut().for_each(|v| *v = -1.0);
         self.decay_hat_u.iter_mut().for_each(|v| *v = -1.0);
+        self.hat_stale = true;
         self.controller_on = true;
         self.control_tick();
         self.next_tick = t0 + self.subject.controller.control_interval;
@@ -613,8 +624,11 @@ impl VirtualArm {
         // 2. Optional joint-space delayed PD feedback on the sensed error (off by default).
         let mut qdd = qdd_ff;
         if c.feedback_frequency > 0.0 {
-            self.sensed
-                .at(self.t - c.sensory_delay, &mut self.scratch_h);
+            self.sensed.at_hinted(
+                self.t - c.sensory_delay,
+                &mut self.hints[0],
+                &mut self.scratch_h,
+            );
             let h = &self.scratch_h;
             let q_s = [h[H_Q], h[H_Q + 1]];
             let qd_s = [h[H_Q + 2], h[H_Q + 3]];
@@ -631,7 +645,11 @@ impl VirtualArm {
         // delayed error of that model.
         let mut f_hat = self.load_model(tg.vel, tg.acc);
         if c.force_feedback_gain > 0.0 {
-            self.sensed.at(self.t - c.force_delay, &mut self.scratch_h);
+            self.sensed.at_hinted(
+                self.t - c.force_delay,
+                &mut self.hints[1],
+                &mut self.scratch_h,
+            );
             let h = &self.scratch_h;
             let f_then = self.load_model([h[H_T + 2], h[H_T + 3]], [h[H_T + 4], h[H_T + 5]]);
             f_hat[0] += c.force_feedback_gain * (h[H_F] - f_then[0]);
@@ -745,6 +763,7 @@ impl VirtualArm {
             &self.inv_decays[..n],
             &mut self.u_neural[..n],
         );
+        self.hat_stale = true;
     }
 
     /// Eq 9 on the voluntary activation: the driver's command above the holding pattern
@@ -794,6 +813,7 @@ impl VirtualArm {
     pub fn relax(&mut self) {
         self.controller_on = false;
         self.u_neural.iter_mut().for_each(|u| *u = 0.0);
+        self.hat_stale = true;
         self.a_cmd.iter_mut().for_each(|u| *u = 0.0);
     }
 
@@ -838,23 +858,33 @@ impl VirtualArm {
         let n_sp = self.model.groups.spastic.len();
         let reflex_on = sp.gain > 0.0 && n_sp > 0;
         if reflex_on {
-            self.reflex
-                .at(self.t - sp.reflex_delay, &mut self.scratch_r);
+            self.reflex.at_hinted(
+                self.t - sp.reflex_delay,
+                &mut self.hints[2],
+                &mut self.scratch_r,
+            );
         }
         // Healthy stretch reflexes scale with the descending command, so a relaxed arm has none.
         let z = self.subject.impedance;
         let stretch_on =
             self.controller_on && (z.reflex_short_gain > 0.0 || z.reflex_long_gain > 0.0);
         if stretch_on {
-            self.stretch
-                .at(self.t - z.reflex_short_delay, &mut self.scratch_es);
-            self.stretch
-                .at(self.t - z.reflex_long_delay, &mut self.scratch_el);
+            self.stretch.at_hinted(
+                self.t - z.reflex_short_delay,
+                &mut self.hints[3],
+                &mut self.scratch_es,
+            );
+            self.stretch.at_hinted(
+                self.t - z.reflex_long_delay,
+                &mut self.hints[4],
+                &mut self.scratch_el,
+            );
         }
         if h != self.decay_h {
             self.decay_h = h;
             self.decay_u.iter_mut().for_each(|v| *v = -1.0);
             self.decay_hat_u.iter_mut().for_each(|v| *v = -1.0);
+            self.hat_stale = true;
         }
         let fes = self.fes;
         let consts = &self.model.consts[..n];
@@ -877,12 +907,13 @@ impl VirtualArm {
         );
         let (x, x_prev) = (&mut self.x[..n], &mut self.x_prev[..n]);
         let (len, guess) = (&mut self.scratch_l[..n], &mut self.scratch_guess[..n]);
-        // The efference copy follows the descending command alone.
-        muscle::activation_decays_cached(&self.soa, u_neural, h, decay_hat, decay_hat_u);
-        for i in 0..n {
-            let u = u_neural[i];
-            a_hat[i] = u + (a_hat[i] - u) * decay_hat[i];
+        // The efference copy follows the descending command alone (its decay factors change
+        // only when the command does).
+        if self.hat_stale {
+            muscle::activation_decays_cached(&self.soa, u_neural, h, decay_hat, decay_hat_u);
+            self.hat_stale = false;
         }
+        simd_loops::follow(u_neural, decay_hat, a_hat);
         // Each muscle's excitation is summed in the order u_neural + spastic + healthy reflex,
         // then clipped, then FES is added.
         exc.copy_from_slice(u_neural);
@@ -906,8 +937,8 @@ impl VirtualArm {
         muscle::activation_decays_cached(&self.soa, exc, h, decay, decay_u);
         // The branch-free rest, vectorised.
         simd_loops::before_solve(&self.path_soa, q, exc, decay, act, x, x_prev, len, guess);
-        // Fibres: implicit Euler on the force balance at the new musculotendon lengths.
-        let solves = &mut self.solves[..n];
+        // Fibres: implicit Euler on the force balance at the new musculotendon lengths (the
+        // Hill forces straight into `force_hill`).
         self.newton_iterations += muscle::implicit_fibre_steps_soa(
             &self.soa,
             consts,
@@ -917,8 +948,13 @@ impl VirtualArm {
             x,
             guess,
             h,
-            solves,
+            &mut self.x_new[..n],
+            &mut self.force_hill[..n],
         );
+        // The new lengths become the state and the old ones the previous state (x_prev's old
+        // values, the warm start's input, become scratch).
+        std::mem::swap(&mut self.x_prev, &mut self.x);
+        std::mem::swap(&mut self.x, &mut self.x_new);
         // Planned lengths at the end of this step; a relaxed arm plans nothing, so its muscles
         // show only their Hill force.
         let after = simd_loops::AfterSolve {
@@ -928,17 +964,16 @@ impl VirtualArm {
             h,
             dt: self.t + h - self.lam_t,
             impedance: self.controller_on.then_some(self.subject.impedance),
-            solves,
-            len,
+            x: &self.x[..n],
+            x_prev: &self.x_prev[..n],
+            force_hill: &self.force_hill[..n],
+            len: &self.scratch_l[..n],
             lam: &self.lam[..n],
             lam_dot: &self.lam_dot[..n],
         };
         let out = simd_loops::AfterOut {
-            x,
-            x_prev,
             vfib: &mut self.vfib[..n],
             force: &mut self.force[..n],
-            force_hill: &mut self.force_hill[..n],
             ldot: &mut self.ldot[..n],
             r0: &mut self.scratch_r0[..n],
             r1: &mut self.scratch_r1[..n],

@@ -111,12 +111,60 @@ impl History {
     /// before the history began) into `out`.
     #[inline]
     pub fn at(&self, t: f64, out: &mut [f64]) {
-        let w = self.width;
         if self.len == 0 {
-            out[..w].iter_mut().for_each(|v| *v = 0.0);
+            out[..self.width].iter_mut().for_each(|v| *v = 0.0);
             return;
         }
-        let i = self.back(self.newest_not_after(t));
+        self.interpolate(self.back(self.newest_not_after(t)), t, out);
+    }
+
+    /// [`History::at`] for a caller that reads at a fixed delay behind the newest sample, one
+    /// sample pushed between reads: `hint` keeps the slot the last read found, and this read
+    /// checks that slot's successor and the slot itself first (two comparisons each) before
+    /// searching. Any `hint` value gives the same result (it only saves the search); a new
+    /// caller starts from 0.
+    #[inline]
+    pub fn at_hinted(&self, t: f64, hint: &mut usize, out: &mut [f64]) {
+        if self.len == 0 {
+            out[..self.width].iter_mut().for_each(|v| *v = 0.0);
+            return;
+        }
+        let h = (*hint).min(self.cap - 1);
+        let next = if h + 1 == self.cap { 0 } else { h + 1 };
+        let i = if self.is_newest_not_after(next, t) {
+            next
+        } else if self.is_newest_not_after(h, t) {
+            h
+        } else {
+            self.back(self.newest_not_after(t))
+        };
+        *hint = i;
+        self.interpolate(i, t, out);
+    }
+
+    /// Whether slot `i` holds a sample (one of the `len` newest) that is the newest one not
+    /// after `t`: its time is not after t and the next newer one's is (or it is the newest).
+    /// Times increase towards the head, so that is the sample [`History::newest_not_after`]
+    /// finds whenever some sample is not after t.
+    #[inline(always)]
+    fn is_newest_not_after(&self, i: usize, t: f64) -> bool {
+        // samples back from the newest
+        let k = if i <= self.head {
+            self.head - i
+        } else {
+            self.head + self.cap - i
+        };
+        if k >= self.len || self.times[i] > t {
+            return false;
+        }
+        k == 0 || self.times[if i + 1 == self.cap { 0 } else { i + 1 }] > t
+    }
+
+    /// The signals at `t` from the sample in slot `i` (the newest not after t, or the oldest)
+    /// and the next newer one.
+    #[inline(always)]
+    fn interpolate(&self, i: usize, t: f64, out: &mut [f64]) {
+        let w = self.width;
         let ti = self.times[i];
         let a = &self.data[i * w..i * w + w];
         if ti > t || i == self.head {

@@ -549,13 +549,26 @@ pub fn implicit_fibre_steps(
     h: f64,
     out: &mut [FibreSolve],
 ) -> u64 {
-    fibre_steps(None, consts, act, fce_scale, l_mtu, x_prev, x_guess, h, out)
+    fibre_steps(
+        None,
+        consts,
+        act,
+        fce_scale,
+        l_mtu,
+        x_prev,
+        x_guess,
+        h,
+        &mut out[..],
+    )
 }
 
-/// [`implicit_fibre_steps`] with the first Newton iteration of every four muscles in one
-/// vector evaluation where the CPU has AVX2 (bitwise the same results: the same operations in
-/// the same order, four lanes at a time). `soa` must be [`MuscleSoa::new`] of `consts`; a
-/// `soa` of another length is ignored (the scalar path runs).
+/// [`implicit_fibre_steps`] with the results as arrays: the new fibre length of muscle i to
+/// `x_out[i]` (L_CEopt) and its tendon force to `force_out[i]` (N). The first Newton iteration
+/// of every four muscles runs in one vector evaluation where the CPU has AVX2, and the fibres
+/// it finishes (most) are stored from the vectors (bitwise the same results: the same
+/// operations in the same order, four lanes at a time). `soa` must be [`MuscleSoa::new`] of
+/// `consts`; a `soa` of another length is ignored (the scalar path runs). Returns the total
+/// Newton iterations.
 #[allow(clippy::too_many_arguments)]
 pub fn implicit_fibre_steps_soa(
     soa: &MuscleSoa,
@@ -566,15 +579,59 @@ pub fn implicit_fibre_steps_soa(
     x_prev: &[f64],
     x_guess: &[f64],
     h: f64,
-    out: &mut [FibreSolve],
+    x_out: &mut [f64],
+    force_out: &mut [f64],
 ) -> u64 {
     let soa = (soa.n == consts.len()).then_some(soa);
-    fibre_steps(soa, consts, act, fce_scale, l_mtu, x_prev, x_guess, h, out)
+    let mut out = Arrays {
+        x: x_out,
+        force_n: force_out,
+    };
+    fibre_steps(
+        soa, consts, act, fce_scale, l_mtu, x_prev, x_guess, h, &mut out,
+    )
+}
+
+/// Where a batched solve puts its results.
+trait SolveOut {
+    /// Muscle i's result.
+    fn put(&mut self, i: usize, s: FibreSolve);
+    /// The arrays of fibre lengths and tendon forces, when the results go there (the vector
+    /// path stores into them).
+    fn arrays(&mut self) -> Option<(&mut [f64], &mut [f64])>;
+}
+
+impl SolveOut for [FibreSolve] {
+    #[inline(always)]
+    fn put(&mut self, i: usize, s: FibreSolve) {
+        self[i] = s;
+    }
+    fn arrays(&mut self) -> Option<(&mut [f64], &mut [f64])> {
+        None
+    }
+}
+
+/// Results as arrays (struct of arrays).
+struct Arrays<'a> {
+    x: &'a mut [f64],
+    force_n: &'a mut [f64],
+}
+
+impl SolveOut for Arrays<'_> {
+    #[inline(always)]
+    fn put(&mut self, i: usize, s: FibreSolve) {
+        self.x[i] = s.x;
+        self.force_n[i] = s.force_n;
+    }
+    #[inline(always)]
+    fn arrays(&mut self) -> Option<(&mut [f64], &mut [f64])> {
+        Some((&mut *self.x, &mut *self.force_n))
+    }
 }
 
 #[allow(clippy::too_many_arguments)]
 #[inline]
-fn fibre_steps(
+fn fibre_steps<O: SolveOut + ?Sized>(
     soa: Option<&MuscleSoa>,
     consts: &[MuscleConsts],
     act: &[f64],
@@ -583,11 +640,11 @@ fn fibre_steps(
     x_prev: &[f64],
     x_guess: &[f64],
     h: f64,
-    out: &mut [FibreSolve],
+    out: &mut O,
 ) -> u64 {
     let n = consts.len();
     let (act, fce_scale, l_mtu) = (&act[..n], &fce_scale[..n], &l_mtu[..n]);
-    let (x_prev, x_guess, out) = (&x_prev[..n], &x_guess[..n], &mut out[..n]);
+    let (x_prev, x_guess) = (&x_prev[..n], &x_guess[..n]);
     let inv_h = 1.0 / h;
     let mut iterations = 0u64;
     let mut base = 0;
@@ -599,37 +656,17 @@ fn fibre_steps(
         let mut k0 = 0;
         #[cfg(target_arch = "x86_64")]
         if let Some(soa) = soa.filter(|_| simd::available()) {
-            // The first iteration of four fibres at a time; `decide` finishes each lane as
-            // `iterate` would (most solves end here), the rest go on in the loop below.
-            while k0 + 4 <= m {
-                // SAFETY: AVX2 is present, and every slice holds n >= base + k0 + 4 values.
-                let ev = unsafe {
-                    simd::first_eval(
-                        soa,
-                        base + k0,
-                        act,
-                        fce_scale,
-                        l_mtu,
-                        x_prev,
-                        x_guess,
-                        inv_h,
-                        NEWTON_TOL,
-                    )
-                };
-                for l in 0..4 {
-                    let k = k0 + l;
-                    let i = base + k;
-                    if ev.done & (1 << l) != 0 {
-                        iterations += 1;
-                        out[i] = FibreSolve {
-                            x: ev.x_end[l],
-                            force_n: ev.force_n[l],
-                            iterations: 1,
-                        };
-                        continue;
-                    }
+            if let Some((x_out, f_out)) = out.arrays() {
+                // The first iteration of four fibres at a time, the finished ones stored; the
+                // rest go on from that iteration as `iterate` would (`decide`), then in the
+                // loop below.
+                k0 = m / 4 * 4;
+                let (x_out, f_out) = (&mut x_out[..n], &mut f_out[..n]);
+                let pending = |p: simd::Pending| {
+                    let i = p.i;
+                    let k = i - base;
                     st[k] = NewtonState::start(&consts[i], x_guess[i]);
-                    debug_assert!(st[k].x.to_bits() == ev.x[l].to_bits() || st[k].x.is_nan());
+                    debug_assert!(st[k].x.to_bits() == p.x.to_bits() || st[k].x.is_nan());
                     let b = Balance {
                         c: &consts[i],
                         af: act[i] * fce_scale[i],
@@ -640,18 +677,35 @@ fn fibre_steps(
                         tol: NEWTON_TOL,
                         max_it: NEWTON_MAX,
                     };
-                    match b.decide(&mut st[k], ev.r[l], ev.dr[l], ev.f4[l], ev.df4[l]) {
-                        Some(s) => {
-                            iterations += s.iterations as u64;
-                            out[i] = s;
-                        }
+                    let s = b.decide(&mut st[k], p.r, p.dr, p.f4, p.df4);
+                    match s {
+                        Some(s) => iterations += s.iterations as u64,
                         None => {
                             live[n_live] = k as u8;
                             n_live += 1;
                         }
                     }
-                }
-                k0 += 4;
+                    s
+                };
+                // SAFETY: AVX2 is present and every slice holds n >= base + k0 values.
+                let finished = unsafe {
+                    simd::first_evals(
+                        soa,
+                        base,
+                        base + k0,
+                        act,
+                        fce_scale,
+                        l_mtu,
+                        x_prev,
+                        x_guess,
+                        inv_h,
+                        NEWTON_TOL,
+                        x_out,
+                        f_out,
+                        pending,
+                    )
+                };
+                iterations += finished as u64;
             }
         }
         #[cfg(not(target_arch = "x86_64"))]
@@ -679,7 +733,7 @@ fn fibre_steps(
                 match b.iterate(&mut st[k]) {
                     Some(s) => {
                         iterations += s.iterations as u64;
-                        out[i] = s;
+                        out.put(i, s);
                     }
                     None => {
                         live[kept] = k as u8;

@@ -119,20 +119,41 @@ fn batched_fibre_solve_equals_the_one_muscle_solve() {
             .collect();
         let guess: Vec<f64> = x0.iter().map(|x| x + dx).collect();
         let mut out = vec![FibreSolve::default(); n];
-        let mut out_soa = vec![FibreSolve::default(); n];
+        let (mut x_soa, mut f_soa) = (vec![f64::NAN; n], vec![f64::NAN; n]);
         let it =
             muscle::implicit_fibre_steps(&m.consts, &act, &fce, &l, &x0, &guess, 1e-3, &mut out);
         let it_soa = muscle::implicit_fibre_steps_soa(
-            &soa,
-            &m.consts,
+            &soa, &m.consts, &act, &fce, &l, &x0, &guess, 1e-3, &mut x_soa, &mut f_soa,
+        );
+        // A model whose size is not a multiple of four: the vector groups and a scalar tail.
+        let k = n - 3;
+        let soa_k = MuscleSoa::new(&m.consts[..k]);
+        let (mut x_k, mut f_k) = (vec![f64::NAN; k], vec![f64::NAN; k]);
+        let it_k = muscle::implicit_fibre_steps_soa(
+            &soa_k,
+            &m.consts[..k],
             &act,
             &fce,
             &l,
             &x0,
             &guess,
             1e-3,
-            &mut out_soa,
+            &mut x_k,
+            &mut f_k,
         );
+        let mut total_k = 0;
+        for i in 0..k {
+            let s = out[i];
+            assert_eq!(s.x.to_bits(), x_k[i].to_bits(), "{} of {k}", m.names[i]);
+            assert_eq!(
+                s.force_n.to_bits(),
+                f_k[i].to_bits(),
+                "{} of {k}",
+                m.names[i]
+            );
+            total_k += s.iterations as u64;
+        }
+        assert_eq!(it_k, total_k);
         let mut total = 0;
         for i in 0..n {
             let s =
@@ -140,17 +161,16 @@ fn batched_fibre_solve_equals_the_one_muscle_solve() {
             assert_eq!(s, out[i], "{} a {a} dl {dl} dx {dx}", m.names[i]);
             assert_eq!(
                 s.x.to_bits(),
-                out_soa[i].x.to_bits(),
+                x_soa[i].to_bits(),
                 "{} a {a} dl {dl} dx {dx}",
                 m.names[i]
             );
             assert_eq!(
                 s.force_n.to_bits(),
-                out_soa[i].force_n.to_bits(),
+                f_soa[i].to_bits(),
                 "{} a {a} dl {dl} dx {dx}",
                 m.names[i]
             );
-            assert_eq!(s.iterations, out_soa[i].iterations, "{}", m.names[i]);
             total += s.iterations as u64;
         }
         assert_eq!(it, total);
@@ -181,6 +201,8 @@ fn delayed_lookup_matches_a_backward_walk() {
     let mut h = History::new(1, cap);
     let (mut times, mut data) = (vec![], vec![]);
     let mut t = 0.0;
+    // One remembered slot per delay for the hinted read, plus a hint that is always wrong.
+    let mut hints = [0usize; 9];
     for k in 0..60 {
         // Uneven spacing with a repeated time now and then.
         t += if k % 7 == 3 {
@@ -194,11 +216,24 @@ fn delayed_lookup_matches_a_backward_walk() {
         data.push(v);
         let keep = times.len().min(cap);
         let (tw, dw) = (&times[times.len() - keep..], &data[data.len() - keep..]);
-        for dt in [-1.0, 0.0, 1e-4, 1e-3, 2.5e-3, 7e-3, 0.02, 0.05, 1.0] {
+        for (c, dt) in [-1.0, 0.0, 1e-4, 1e-3, 2.5e-3, 7e-3, 0.02, 0.05, 1.0]
+            .into_iter()
+            .enumerate()
+        {
             let mut out = [f64::NAN];
             h.at(t - dt, &mut out);
             let want = reference(tw, dw, t - dt);
             assert_eq!(out[0], want, "k {k} dt {dt}");
+            let mut hinted = [f64::NAN];
+            h.at_hinted(t - dt, &mut hints[c], &mut hinted);
+            assert_eq!(hinted[0].to_bits(), want.to_bits(), "hinted, k {k} dt {dt}");
+            let mut wrong = (k * 5 + c * 3) % (cap + 3);
+            h.at_hinted(t - dt, &mut wrong, &mut hinted);
+            assert_eq!(
+                hinted[0].to_bits(),
+                want.to_bits(),
+                "bad hint, k {k} dt {dt}"
+            );
         }
     }
 }
@@ -211,6 +246,7 @@ fn delayed_lookup_at_even_spacing_finds_the_bisection_sample() {
         let mut hist = History::new(2, cap);
         let (mut times, mut data) = (vec![], vec![]);
         let mut t = 0.0;
+        let mut hints = [0usize; 8];
         for k in 0..(3 * cap) {
             t += h;
             let v = [(k as f64 * 0.11).sin(), k as f64];
@@ -219,10 +255,21 @@ fn delayed_lookup_at_even_spacing_finds_the_bisection_sample() {
             data.push(v);
             let keep = times.len().min(cap);
             let (tw, dw) = (&times[times.len() - keep..], &data[data.len() - keep..]);
-            for d in [0.0, 0.025, 0.030, 0.060, 1e9, -1.0, 0.5 * h, 0.025 + 1e-17] {
+            for (c, d) in [0.0, 0.025, 0.030, 0.060, 1e9, -1.0, 0.5 * h, 0.025 + 1e-17]
+                .into_iter()
+                .enumerate()
+            {
                 let tq = t - d;
                 let mut out = [f64::NAN; 2];
                 hist.at(tq, &mut out);
+                // The hinted read (as the arm makes it, one per delay) finds the same.
+                let mut hinted = [f64::NAN; 2];
+                hist.at_hinted(tq, &mut hints[c], &mut hinted);
+                assert_eq!(
+                    hinted.map(f64::to_bits),
+                    out.map(f64::to_bits),
+                    "h {h} k {k} d {d}"
+                );
                 // Reference: the newest sample not after tq, interpolated towards the next.
                 let mut i = tw.len() - 1;
                 while i > 0 && tw[i] > tq {

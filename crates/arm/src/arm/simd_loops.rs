@@ -4,7 +4,6 @@
 //! scalar does, so both give the values of the one-muscle-at-a-time loops bit for bit.
 
 use crate::impedance::{muscle_force, reflex_excitation, Impedance};
-use crate::muscle::FibreSolve;
 use crate::path::PathSoa;
 
 /// `pub(super) fn NAME(ARGS)`: runs `BODY(ARGS)` compiled for AVX2 when
@@ -30,6 +29,20 @@ macro_rules! dispatch {
             $body($($arg),*)
         }
     };
+}
+
+dispatch!(
+    /// Activations `a` over the step with the excitations `u` held and the decay factors
+    /// `decay`: a = u + (a - u) decay.
+    follow => follow_body(u: &[f64], decay: &[f64], a: &mut [f64]));
+
+#[inline(always)]
+fn follow_body(u: &[f64], decay: &[f64], a: &mut [f64]) {
+    let n = u.len();
+    let (decay, a) = (&decay[..n], &mut a[..n]);
+    for i in 0..n {
+        a[i] = u[i] + (a[i] - u[i]) * decay[i];
+    }
 }
 
 dispatch!(
@@ -84,44 +97,40 @@ pub(super) struct AfterSolve<'a> {
     pub dt: f64,
     /// The muscles' impedance about the planned lengths (None: Hill force alone).
     pub impedance: Option<Impedance>,
-    pub solves: &'a [FibreSolve],
+    /// Fibre lengths (L_CEopt) at the end of the step and before it, Hill (tendon) forces (N).
+    pub x: &'a [f64],
+    pub x_prev: &'a [f64],
+    pub force_hill: &'a [f64],
     /// Musculotendon lengths (m), planned lengths (m) and their rates (m/s).
     pub len: &'a [f64],
     pub lam: &'a [f64],
     pub lam_dot: &'a [f64],
 }
 
-/// What it writes: the fibre state, the forces (N), the lengthening rates (m/s) and the
-/// moment arms (m) about the shoulder and the elbow.
+/// What it writes: the fibre velocities (L_CEopt/s), the forces (N), the lengthening rates
+/// (m/s) and the moment arms (m) about the shoulder and the elbow.
 pub(super) struct AfterOut<'a> {
-    pub x: &'a mut [f64],
-    pub x_prev: &'a mut [f64],
     pub vfib: &'a mut [f64],
     pub force: &'a mut [f64],
-    pub force_hill: &'a mut [f64],
     pub ldot: &'a mut [f64],
     pub r0: &'a mut [f64],
     pub r1: &'a mut [f64],
 }
 
 dispatch!(
-    /// The fibre state from the solves, moment arms, lengthening rates and the total muscle forces.
+    /// The fibre velocities, moment arms, lengthening rates and the total muscle forces.
     after_solve => after_solve_body(a: &AfterSolve, o: AfterOut));
 
 #[inline(always)]
 fn after_solve_body(a: &AfterSolve, o: AfterOut) {
-    let n = a.solves.len();
-    let (x, x_prev, vfib) = (&mut o.x[..n], &mut o.x_prev[..n], &mut o.vfib[..n]);
-    let (force, force_hill, ldot) = (&mut o.force[..n], &mut o.force_hill[..n], &mut o.ldot[..n]);
+    let n = a.x.len();
+    let (x, x_prev, force_hill) = (&a.x[..n], &a.x_prev[..n], &a.force_hill[..n]);
+    let (vfib, force, ldot) = (&mut o.vfib[..n], &mut o.force[..n], &mut o.ldot[..n]);
     let (r0, r1) = (&mut o.r0[..n], &mut o.r1[..n]);
     let (len, lam, lam_dot) = (&a.len[..n], &a.lam[..n], &a.lam_dot[..n]);
     let h = a.h;
     for i in 0..n {
-        let s = &a.solves[i];
-        x_prev[i] = x[i];
-        vfib[i] = (s.x - x[i]) / h;
-        x[i] = s.x;
-        force_hill[i] = s.force_n;
+        vfib[i] = (x[i] - x_prev[i]) / h;
     }
     a.paths.moment_arms(a.q, r0, r1);
     let qd = a.qd;

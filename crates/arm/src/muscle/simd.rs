@@ -10,24 +10,23 @@
 //! one-muscle solve bit for bit.
 
 use super::{
-    MuscleSoa, Plan, A_FV, BETA, C3, G_MAX, INVERT_STEP_TOL, INV_W, MAX_FIBRE_LENGTH, V_MAX,
+    FibreSolve, MuscleSoa, Plan, A_FV, BETA, C3, G_MAX, INVERT_STEP_TOL, INV_W, MAX_FIBRE_LENGTH,
+    V_MAX,
 };
 use crate::exp::{INV_LN2_N, LN2_N_HI, LN2_N_LO, POW2_FRAC, ROUND};
 use std::arch::x86_64::*;
 
-/// The first iteration of muscles `i..i + 4`, one array per quantity: the clamped start `x`,
+/// A fibre the vector first iteration left unfinished: its muscle `i`, the clamped start `x`,
 /// the residual `r`, its slope `dr`, the tendon force `f4` and its slope `df4` (normalised),
-/// and for the lanes whose Newton step is already below the tolerance (bit l of `done`) the
-/// solve's result: the fibre length `x_end` and tendon force `force_n` (N).
-pub(super) struct FirstEval {
-    pub x: [f64; 4],
-    pub r: [f64; 4],
-    pub dr: [f64; 4],
-    pub f4: [f64; 4],
-    pub df4: [f64; 4],
-    pub x_end: [f64; 4],
-    pub force_n: [f64; 4],
-    pub done: u32,
+/// for [`super::Balance::decide`] to go on from.
+#[derive(Debug, Clone, Copy, Default)]
+pub(super) struct Pending {
+    pub i: usize,
+    pub x: f64,
+    pub r: f64,
+    pub dr: f64,
+    pub f4: f64,
+    pub df4: f64,
 }
 
 /// Whether [`first_eval`] runs: the CPU has AVX2 (checked once; std caches the answer) and
@@ -102,15 +101,86 @@ unsafe fn elastic(k1: __m256d, k2: __m256d, e: __m256d) -> (__m256d, __m256d) {
     (f, df)
 }
 
-/// The first iteration's residual of muscles `i..i + 4` (see [`FirstEval`]): activation
-/// `act`, contractile scale `fce`, musculotendon length `l_mtu` (m), previous fibre length
-/// `x_prev` and warm start `guess` (L_CEopt), `inv_h` = 1/h.
+/// The first Newton iteration of the fibre solves of muscles `start..end` (a multiple of four
+/// long), four at a time: activation `act`, contractile scale `fce`, musculotendon length
+/// `l_mtu` (m), previous fibre length `x_prev` and warm start `guess` (L_CEopt), `inv_h` = 1/h.
+/// Where the Newton step is already below `tol` (most fibres) the solve ends as
+/// [`super::Balance::decide`] ends it: the fibre length goes to `x_out[i]` and the tendon force
+/// (N) to `force_out[i]`. The other fibres go to `pending` (in muscle order), which goes on
+/// from there; a solve it ends too is stored. Returns the number of fibres the first iteration
+/// finished.
 ///
 /// # Safety
-/// The CPU must have AVX2 ([`available`]) and every slice must hold index `i + 3`.
+/// The CPU must have AVX2 ([`available`]); every slice must hold index `end - 1`.
 #[target_feature(enable = "avx2")]
 #[allow(clippy::too_many_arguments)]
-pub(super) unsafe fn first_eval(
+pub(super) unsafe fn first_evals(
+    k: &MuscleSoa,
+    start: usize,
+    end: usize,
+    act: &[f64],
+    fce: &[f64],
+    l_mtu: &[f64],
+    x_prev: &[f64],
+    guess: &[f64],
+    inv_h: f64,
+    tol: f64,
+    x_out: &mut [f64],
+    force_out: &mut [f64],
+    mut pending: impl FnMut(Pending) -> Option<FibreSolve>,
+) -> u32 {
+    debug_assert!(end <= k.n && end <= act.len() && end <= guess.len() && end <= x_out.len());
+    debug_assert!((end - start).is_multiple_of(4));
+    let mut finished = 0u32;
+    let mut i = start;
+    while i < end {
+        let (done, e) = first_eval(
+            k, i, act, fce, l_mtu, x_prev, guess, inv_h, tol, x_out, force_out,
+        );
+        finished += done.count_ones();
+        if done != 0b1111 {
+            let mut lanes = [[0.0; 4]; 5];
+            for (o, v) in lanes.iter_mut().zip([e.x, e.r, e.dr, e.f4, e.ndf4]) {
+                _mm256_storeu_pd(o.as_mut_ptr(), v);
+            }
+            for l in 0..4 {
+                if done & (1 << l) == 0 {
+                    let p = Pending {
+                        i: i + l,
+                        x: lanes[0][l],
+                        r: lanes[1][l],
+                        dr: lanes[2][l],
+                        f4: lanes[3][l],
+                        df4: lanes[4][l],
+                    };
+                    if let Some(s) = pending(p) {
+                        x_out[i + l] = s.x;
+                        force_out[i + l] = s.force_n;
+                    }
+                }
+            }
+        }
+        i += 4;
+    }
+    finished
+}
+
+/// The vectors of one first iteration.
+#[derive(Clone, Copy)]
+struct Eval {
+    x: __m256d,
+    r: __m256d,
+    dr: __m256d,
+    f4: __m256d,
+    /// -df4 dproj: the slope of the tendon force in x.
+    ndf4: __m256d,
+}
+
+/// One first iteration of muscles `i..i + 4`: the finished lanes' results stored into `x_out`
+/// and `force_out`; returns the mask of those lanes and the iteration's values.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+unsafe fn first_eval(
     k: &MuscleSoa,
     i: usize,
     act: &[f64],
@@ -120,7 +190,43 @@ pub(super) unsafe fn first_eval(
     guess: &[f64],
     inv_h: f64,
     tol: f64,
-) -> FirstEval {
+    x_out: &mut [f64],
+    force_out: &mut [f64],
+) -> (u32, Eval) {
+    let e = eval(k, i, act, fce, l_mtu, x_prev, guess, inv_h);
+    let Eval { x, r, dr, f4, ndf4 } = e;
+    let zero = _mm256_setzero_pd();
+    // Balance::decide's first exit: dr > 0 and |r / dr| < tol.
+    let step = _mm256_div_pd(r, dr);
+    let abs_step = _mm256_andnot_pd(_mm256_set1_pd(-0.0), step);
+    let done = _mm256_and_pd(
+        _mm256_cmp_pd::<_CMP_GT_OQ>(dr, zero),
+        _mm256_cmp_pd::<_CMP_LT_OQ>(abs_step, _mm256_set1_pd(tol)),
+    );
+    let x_end = _mm256_sub_pd(x, step);
+    let force_n = _mm256_mul_pd(
+        _mm256_sub_pd(f4, _mm256_mul_pd(ndf4, step)),
+        _mm256_loadu_pd(k.fmax.as_ptr().add(i)),
+    );
+    let m = _mm256_castpd_si256(done);
+    _mm256_maskstore_pd(x_out.as_mut_ptr().add(i), m, x_end);
+    _mm256_maskstore_pd(force_out.as_mut_ptr().add(i), m, force_n);
+    (_mm256_movemask_pd(done) as u32, e)
+}
+
+/// The residual of the first iteration of muscles `i..i + 4` (see [`first_evals`]).
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+unsafe fn eval(
+    k: &MuscleSoa,
+    i: usize,
+    act: &[f64],
+    fce: &[f64],
+    l_mtu: &[f64],
+    x_prev: &[f64],
+    guess: &[f64],
+    inv_h: f64,
+) -> Eval {
     debug_assert!(i + 4 <= k.n && i + 4 <= act.len() && i + 4 <= guess.len());
     // Macros rather than closures: the intrinsics inline into this function's features.
     macro_rules! ld {
@@ -223,37 +329,7 @@ pub(super) unsafe fn first_eval(
         _mm256_mul_pd(df4, dproj),
     );
     let ndf4 = _mm256_mul_pd(neg(df4), dproj);
-    // Balance::decide's first exit: dr > 0 and |r / dr| < tol.
-    let step = _mm256_div_pd(r, dr);
-    let abs_step = _mm256_andnot_pd(set!(-0.0), step);
-    let done = _mm256_and_pd(
-        _mm256_cmp_pd::<_CMP_GT_OQ>(dr, zero),
-        _mm256_cmp_pd::<_CMP_LT_OQ>(abs_step, set!(tol)),
-    );
-    let x_end = _mm256_sub_pd(x, step);
-    let force_n = _mm256_mul_pd(_mm256_sub_pd(f4, _mm256_mul_pd(ndf4, step)), ld!(&k.fmax));
-    let mut out = FirstEval {
-        x: [0.0; 4],
-        r: [0.0; 4],
-        dr: [0.0; 4],
-        f4: [0.0; 4],
-        df4: [0.0; 4],
-        x_end: [0.0; 4],
-        force_n: [0.0; 4],
-        done: _mm256_movemask_pd(done) as u32,
-    };
-    for (o, v) in [
-        (&mut out.x, x),
-        (&mut out.r, r),
-        (&mut out.dr, dr),
-        (&mut out.f4, f4),
-        (&mut out.df4, ndf4),
-        (&mut out.x_end, x_end),
-        (&mut out.force_n, force_n),
-    ] {
-        _mm256_storeu_pd(o.as_mut_ptr(), v);
-    }
-    out
+    Eval { x, r, dr, f4, ndf4 }
 }
 
 /// [`super::activation_decays_cached`]: every four muscles in one vector evaluation, the
