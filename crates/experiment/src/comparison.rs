@@ -7,8 +7,7 @@ use crate::runner::{run_staged, PlanRun, RunMeta};
 use crate::setup::{self, trial_seed, Condition};
 use crate::trial::{self, Models, TrialSpec};
 use crate::write::{
-    failures_and_figures_md, hand_path, io, mean_sd, planned_polyline, run_line,
-    write_traces_named, FigureList,
+    failures_and_figures_md, hand_path, io, mean_sd, planned_polyline, run_line, FigureList,
 };
 use pulsr_analysis::plots::{
     save_svg_and_png, ConditionSeries, GroupedBarFigure, TrajectoryFigure, TrajectoryPanel,
@@ -135,6 +134,7 @@ pub fn run_controllers_with(
         opts.jobs,
         opts.progress,
         meta,
+        trace_name,
     )?;
     let mut into = opts.clone();
     into.out = staged.path().to_path_buf();
@@ -252,7 +252,6 @@ fn write_comparison(opts: &ControllersOptions, run: &ControllersRun) -> Result<(
     let out = &opts.out;
     let records: Vec<TrialRecord> = run.outcomes.iter().map(|t| t.record.clone()).collect();
     write_trials_csv(&out.join("trials.csv"), &records).map_err(|e| e.to_string())?;
-    write_traces_named(&out.join("traces"), &run.outcomes, trace_name)?;
     let view = View {
         opts,
         run,

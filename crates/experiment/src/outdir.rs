@@ -8,7 +8,9 @@
 //!   new one is complete. A stale staging folder of an earlier interrupted run is removed.
 //! - The run writes every output into [`OutDir::path`]; its journal lives beside DIR too,
 //!   at [`OutDir::journal_path`] (`.NAME.journal`).
-//! - [`OutDir::commit`] hashes every file (SHA-256), writes `run.json` last, marks the
+//! - [`OutDir::write_hashed`] writes an output and keeps its SHA-256 (computed from the
+//!   bytes in memory, on the writing thread: the trial workers write the traces this way).
+//! - [`OutDir::commit`] hashes every other file (SHA-256), writes `run.json` last, marks the
 //!   staging folder (`.committing`) and exchanges it with DIR atomically (Linux `renameat2`
 //!   with `RENAME_EXCHANGE`; where the file system lacks it, two renames); then it removes the
 //!   previous run, the journal and, last, the marker.
@@ -32,6 +34,7 @@ use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
+use std::sync::Mutex;
 
 /// File name of the manifest.
 pub const MANIFEST: &str = "run.json";
@@ -122,6 +125,8 @@ impl Manifest {
 pub struct OutDir {
     dir: PathBuf,
     staging: PathBuf,
+    /// SHA-256 of each file written through [`OutDir::write_hashed`], by relative path.
+    written: Mutex<BTreeMap<String, String>>,
 }
 
 /// `.NAME.SUFFIX` beside `dir`.
@@ -217,6 +222,7 @@ impl OutDir {
         Ok(OutDir {
             dir: dir.to_path_buf(),
             staging,
+            written: Mutex::default(),
         })
     }
 
@@ -228,6 +234,7 @@ impl OutDir {
         let o = OutDir {
             dir: dir.to_path_buf(),
             staging: staging.clone(),
+            written: Mutex::default(),
         };
         if dir.join(COMMITTING).exists() {
             o.clean_up()?; // moved into place; the staging folder holds the previous run
@@ -258,6 +265,25 @@ impl OutDir {
         &self.staging
     }
 
+    /// Writes `bytes` to `rel` ('/'-separated, relative to [`OutDir::path`]; its folder
+    /// exists) and keeps their SHA-256 for the manifest, so the commit need not read the file
+    /// back. Thread-safe.
+    pub fn write_hashed(&self, rel: &str, bytes: &[u8]) -> Result<(), String> {
+        let p = self.staging.join(rel);
+        std::fs::write(&p, bytes).map_err(|e| format!("cannot write {}: {e}", p.display()))?;
+        let hash = hex(&Sha256::digest(bytes));
+        self.written
+            .lock()
+            .map_err(|_| "a writer thread panicked".to_string())?
+            .insert(rel.to_string(), hash);
+        Ok(())
+    }
+
+    /// Whether this process wrote `rel` through [`OutDir::write_hashed`].
+    pub fn has_written(&self, rel: &str) -> bool {
+        self.written.lock().is_ok_and(|w| w.contains_key(rel))
+    }
+
     /// The output directory the run ends up in.
     pub fn dir(&self) -> &Path {
         &self.dir
@@ -270,10 +296,15 @@ impl OutDir {
 
     /// Writes the manifest `m` (with every file's SHA-256) and moves the outputs into place;
     /// see the module documentation.
-    pub fn commit(self, mut m: Manifest) -> Result<(), String> {
+    pub fn commit(mut self, mut m: Manifest) -> Result<(), String> {
         fault_point("before-commit");
         m.note = None;
-        m.files = hash_tree(&self.staging)?;
+        let known = std::mem::take(
+            self.written
+                .get_mut()
+                .map_err(|_| "a writer thread panicked".to_string())?,
+        );
+        m.files = hash_tree(&self.staging, &known)?;
         m.write(&self.staging)?;
         self.move_into_place()
     }
@@ -315,9 +346,13 @@ fn remove_file(p: &Path) -> Result<(), String> {
     }
 }
 
-/// SHA-256 of every file under `root` except the manifest, by '/'-separated relative path.
-/// The files are listed first and hashed on every core (the traces are most of the bytes).
-fn hash_tree(root: &Path) -> Result<BTreeMap<String, String>, String> {
+/// SHA-256 of every file under `root` except the manifest, by '/'-separated relative path:
+/// from `known` where it has the file (hashed when written), else read and hashed on every
+/// core.
+fn hash_tree(
+    root: &Path,
+    known: &BTreeMap<String, String>,
+) -> Result<BTreeMap<String, String>, String> {
     let mut files = Vec::new();
     let mut stack = vec![root.to_path_buf()];
     while let Some(d) = stack.pop() {
@@ -349,6 +384,9 @@ fn hash_tree(root: &Path) -> Result<BTreeMap<String, String>, String> {
     files
         .into_par_iter()
         .map(|(rel, p)| {
+            if let Some(h) = known.get(&rel) {
+                return Ok((rel, h.clone()));
+            }
             let bytes =
                 std::fs::read(&p).map_err(|e| format!("cannot read {}: {e}", p.display()))?;
             Ok((rel, hex(&Sha256::digest(&bytes))))
@@ -411,7 +449,10 @@ mod tests {
     use super::*;
 
     fn files(dir: &Path) -> Vec<String> {
-        hash_tree(dir).unwrap().into_keys().collect()
+        hash_tree(dir, &BTreeMap::new())
+            .unwrap()
+            .into_keys()
+            .collect()
     }
 
     #[test]

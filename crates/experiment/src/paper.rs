@@ -113,6 +113,7 @@ pub fn run_paper_with(opts: &PaperOptions, meta: &RunMeta) -> Result<PaperRun, S
         opts.jobs,
         opts.progress,
         meta,
+        crate::write::trace_name,
     )?;
     let mut into = opts.clone();
     into.out = staged.path().to_path_buf();

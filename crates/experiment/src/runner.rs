@@ -9,9 +9,10 @@ use crate::controller::{inspect_controller, ControllerChoice};
 use crate::journal::{fingerprint, Journal};
 use crate::outdir::{fault_point, Manifest, OutDir, TrialCounts};
 use crate::trial::{self, Models, TrialOutcome, TrialSpec};
-use crate::write::TRACE_EVERY;
+use crate::write::{trace_csv, TRACE_EVERY};
 use indicatif::{ProgressBar, ProgressStyle};
 use pulsr_analysis::metrics::PathIndex;
+use pulsr_analysis::report::TrialRecord;
 use pulsr_master::{interrupt, Loader};
 use rayon::prelude::*;
 use std::collections::BTreeMap;
@@ -67,12 +68,34 @@ pub fn run_plan(
     jobs: usize,
     progress: bool,
 ) -> Result<Vec<Result<TrialOutcome, TrialFailure>>, String> {
-    run_plan_journaled(plan, models, jobs, progress, None, BTreeMap::new())
+    run_plan_journaled(plan, models, jobs, progress, None, BTreeMap::new(), None)
+}
+
+/// Where the trial workers write each finished trial's trace: `traces/NAME` (NAME from
+/// `name`) in the output directory, hashed as written (see [`OutDir::write_hashed`]).
+#[derive(Clone, Copy)]
+pub struct TraceSink<'a> {
+    pub dir: &'a OutDir,
+    pub name: fn(&TrialRecord) -> String,
+}
+
+impl TraceSink<'_> {
+    /// The trace's path relative to the output directory.
+    fn rel(&self, o: &TrialOutcome) -> String {
+        format!("traces/{}", (self.name)(&o.record))
+    }
+
+    /// Writes `o`'s trace (every row: the runner keeps traces at 100 Hz).
+    fn write(&self, o: &TrialOutcome) -> Result<(), String> {
+        self.dir.write_hashed(&self.rel(o), &trace_csv(&o.trace))
+    }
 }
 
 /// As [`run_plan`], skipping the trials in `done` (by plan index) and appending every trial
 /// that finishes to `journal`. Each outcome's trace is kept at 100 Hz (every
-/// `TRACE_EVERY`-th row), what the writers use. After an interrupt request
+/// `TRACE_EVERY`-th row), what the writers use; with `traces`, the worker that ran a trial
+/// also writes its trace file (before journaling it), so formatting and hashing the traces
+/// overlap the other trials instead of following them. After an interrupt request
 /// ([`pulsr_master::interrupt`]) no further trial starts, the running ones stop at their
 /// next step and are not journaled, and the result is an error saying how many trials the
 /// journal holds.
@@ -83,6 +106,7 @@ pub fn run_plan_journaled(
     progress: bool,
     journal: Option<&Journal<JournalEntry>>,
     mut done: BTreeMap<u64, JournalEntry>,
+    traces: Option<TraceSink<'_>>,
 ) -> Result<Vec<Result<TrialOutcome, TrialFailure>>, String> {
     done.retain(|&k, _| (k as usize) < plan.len());
     let todo: Vec<usize> = (0..plan.len())
@@ -91,7 +115,7 @@ pub fn run_plan_journaled(
     let fresh = if todo.is_empty() {
         Vec::new()
     } else {
-        run_trials(plan, &todo, models, jobs, progress, journal)?
+        run_trials(plan, &todo, models, jobs, progress, journal, traces)?
     };
     if interrupt::requested() {
         return Err(format!(
@@ -120,6 +144,7 @@ fn run_trials(
     jobs: usize,
     progress: bool,
     journal: Option<&Journal<JournalEntry>>,
+    traces: Option<TraceSink<'_>>,
 ) -> Result<Vec<(usize, JournalEntry)>, String> {
     let bar = if progress {
         let bar = progress_bar(plan.len() as u64)?;
@@ -152,6 +177,9 @@ fn run_trials(
                     o.trace = o.trace.every(TRACE_EVERY);
                     o
                 });
+                if let (Some(sink), Ok(o)) = (traces, &entry) {
+                    sink.write(o)?;
+                }
                 if let Some(j) = journal {
                     j.append(i as u64, &entry)?;
                 }
@@ -312,8 +340,11 @@ fn fingerprint_bytes(b: &[u8]) -> String {
 }
 
 /// Begins (or, with `meta.resume`, continues) a run of `plan` into `out`, runs the trials
-/// that are not in the journal yet and splits the results. The caller writes its outputs
-/// into [`StagedRun::path`] and then calls [`StagedRun::commit`].
+/// that are not in the journal yet and splits the results. Every finished trial's trace is
+/// written to `traces/trace_name(record)` (by the worker that ran it; those of a resumed
+/// run's journal after the trials). The caller writes its other outputs into
+/// [`StagedRun::path`] and then calls [`StagedRun::commit`].
+#[allow(clippy::too_many_arguments)]
 pub fn run_staged(
     out: &Path,
     seed: u64,
@@ -322,6 +353,7 @@ pub fn run_staged(
     jobs: usize,
     progress: bool,
     meta: &RunMeta,
+    trace_name: fn(&TrialRecord) -> String,
 ) -> Result<StagedRun, String> {
     let (dir, manifest) = if meta.resume {
         OutDir::resume(out)?.ok_or_else(|| {
@@ -336,12 +368,36 @@ pub fn run_staged(
     };
     let (journal, done) = Journal::open(&dir.journal_path(), &plan_fingerprint(plan, models)?)?;
     let start = std::time::Instant::now();
+    let traces_dir = dir.path().join("traces");
+    std::fs::create_dir_all(&traces_dir)
+        .map_err(|e| format!("cannot create {}: {e}", traces_dir.display()))?;
+    let sink = TraceSink {
+        dir: &dir,
+        name: trace_name,
+    };
     let (mut outcomes, mut failures) = (Vec::new(), Vec::new());
-    for r in run_plan_journaled(plan, models, jobs, progress, Some(&journal), done)? {
+    for r in run_plan_journaled(
+        plan,
+        models,
+        jobs,
+        progress,
+        Some(&journal),
+        done,
+        Some(sink),
+    )? {
         match r {
             Ok(o) => outcomes.push(o),
             Err(f) => failures.push(f),
         }
+    }
+    // The traces of trials taken from the journal (a resumed run): a file of the interrupted
+    // process may be missing or cut short, so each is written again.
+    {
+        use rayon::prelude::*;
+        outcomes
+            .par_iter()
+            .filter(|o| !dir.has_written(&sink.rel(o)))
+            .try_for_each(|o| sink.write(o))?;
     }
     Ok(StagedRun {
         dir,

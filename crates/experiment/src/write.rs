@@ -42,7 +42,6 @@ pub fn write_outputs(o: &Outputs<'_>) -> Result<(), String> {
     let records: Vec<TrialRecord> = o.outcomes.iter().map(|t| t.record.clone()).collect();
     write_trials_csv(&out.join("trials.csv"), &records).map_err(|e| e.to_string())?;
     write_signatures(&out.join("signatures.csv"), o.outcomes)?;
-    write_traces(&out.join("traces"), o.outcomes)?;
     let anova = anova_json(o.outcomes, &o.opts.subjects)?;
     let anova_path = out.join("anova.json");
     std::fs::write(
@@ -90,33 +89,12 @@ pub fn trace_name(r: &TrialRecord) -> String {
     format!("{}_{}_{:02}.csv", r.condition, r.subject, r.trial)
 }
 
-fn write_traces(dir: &Path, outcomes: &[TrialOutcome]) -> Result<(), String> {
-    write_traces_named(dir, outcomes, trace_name)
-}
-
-/// Writes each outcome's trace (every row: the runner keeps traces at 100 Hz) to
-/// `dir/name(record)`.
-pub(crate) fn write_traces_named(
-    dir: &Path,
-    outcomes: &[TrialOutcome],
-    name: impl Fn(&TrialRecord) -> String + Sync,
-) -> Result<(), String> {
-    std::fs::create_dir_all(dir).map_err(io(dir))?;
-    // The files are independent: written on every core, each row formatted into reused
-    // field buffers (no allocation per value).
-    use rayon::prelude::*;
-    outcomes.par_iter().try_for_each(|t| {
-        let path = dir.join(name(&t.record));
-        let text = trace_csv(&t.trace);
-        std::fs::write(&path, text).map_err(io(&path))
-    })
-}
-
-/// A recorded trace as CSV: one header per column ("time", then the variables), the time
+/// A recorded trace as CSV (the runner writes each trial's, see
+/// [`crate::runner::run_staged`]): one header per column ("time", then the variables), the time
 /// with 3 decimals and every value with 8 significant digits (`{:.3}` and `{:.7e}`, written
 /// by [`crate::decimal`], byte for byte what the standard library prints). Numbers never
 /// need quoting, so only the header goes through the csv writer.
-fn trace_csv(tr: &pulsr_master::Recording) -> Vec<u8> {
+pub(crate) fn trace_csv(tr: &pulsr_master::Recording) -> Vec<u8> {
     let names = tr.names();
     let mut w = csv::WriterBuilder::new().from_writer(Vec::with_capacity(
         // "-1.2345678e-10," is 15 bytes
