@@ -148,7 +148,7 @@ impl<M: Model> Unit for InProcessUnit<M> {
     fn set_reals(&mut self, vrs: &[u32], values: &[f64]) -> Result<()> {
         // One model call for a batch of finite values (as the FMI layer's fast path);
         // otherwise value by value, so that the values before a refused one are set.
-        if values.iter().all(|v| v.is_finite()) {
+        if crate::simulation::all_finite(values) {
             return self
                 .model
                 .set_reals(vrs, values)

@@ -72,12 +72,15 @@ impl Recording {
         Some(self.data.chunks_exact(self.width()).map(|r| r[j]).collect())
     }
 
-    /// Appends a row; does not allocate while within the capacity given at creation.
+    /// Appends the row `t, src[columns[0]], src[columns[1]], ...` (one value per name): one
+    /// capacity check for the row, then a plain gather. Does not allocate while within the
+    /// capacity given at creation.
     #[inline]
-    pub(crate) fn push_row(&mut self, t: f64, values: impl Iterator<Item = f64>) {
+    pub(crate) fn push_gathered(&mut self, t: f64, src: &[f64], columns: &[usize]) {
+        debug_assert_eq!(columns.len() + 1, self.width());
+        self.data.reserve(columns.len() + 1);
         self.data.push(t);
-        self.data.extend(values);
-        debug_assert_eq!(self.data.len() % self.width(), 0);
+        self.data.extend(columns.iter().map(|&i| src[i]));
     }
 
     /// Writes CSV: a header `time,<names>` then one line per row; numbers in the shortest
@@ -126,8 +129,8 @@ mod tests {
     fn csv_round_trips_numbers() {
         let mut r = Recording::with_capacity(vec!["a.x".into(), "b.y".into()], 2);
         let cap = r.data.capacity();
-        r.push_row(0.0, [1.0 / 3.0, -2.5e-9].into_iter());
-        r.push_row(0.001, [1e20, 0.1 + 0.2].into_iter());
+        r.push_gathered(0.0, &[-2.5e-9, 7.0, 1.0 / 3.0], &[2, 0]);
+        r.push_gathered(0.001, &[0.1 + 0.2, 1e20], &[1, 0]);
         assert_eq!(
             r.data.capacity(),
             cap,

@@ -9,6 +9,18 @@ use crate::unit::{Causality, ScalarKind, Unit};
 use std::collections::BTreeMap;
 use std::time::{Duration, Instant};
 
+/// True when every value in `v` is finite, with no branch per value: adding one to the exponent field carries into the sign bit exactly
+/// when the exponent is all ones (infinity or NaN).
+#[inline]
+pub(crate) fn all_finite(v: &[f64]) -> bool {
+    const EXP: u64 = 0x7ff0_0000_0000_0000;
+    const EXP_ONE: u64 = 0x0010_0000_0000_0000;
+    let acc = v
+        .iter()
+        .fold(0u64, |acc, x| acc | ((x.to_bits() & EXP) + EXP_ONE));
+    acc >> 63 == 0
+}
+
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Phase {
     Configured,
@@ -34,6 +46,8 @@ pub struct Simulation {
     h: f64,
     n_steps: u64,
     step: u64,
+    /// Steps left until the next recorded row (a countdown instead of a division per step).
+    until_record: u64,
     phase: Phase,
     iter: IterationStats,
     unit_time: Vec<Duration>,
@@ -56,6 +70,7 @@ impl Simulation {
         let rows = (grid.n_steps / desc.record_every as u64) as usize + 2;
         let recording = Recording::with_capacity(desc.record.clone(), rows);
         let n_units = units.len();
+        let until_record = desc.record_every as u64;
         Ok(Simulation {
             desc,
             units,
@@ -71,6 +86,7 @@ impl Simulation {
             h: grid.h,
             n_steps: grid.n_steps,
             step: 0,
+            until_record,
             phase: Phase::Configured,
             iter: IterationStats::default(),
             unit_time: vec![Duration::ZERO; n_units],
@@ -199,10 +215,7 @@ impl Simulation {
         }
         self.read_unit(u)?;
         let r = &self.reads[u];
-        if self.now[r.off..r.off + r.vrs.len()]
-            .iter()
-            .any(|v| !v.is_finite())
-        {
+        if !all_finite(&self.now[r.off..r.off + r.vrs.len()]) {
             return Err(self.non_finite_read(u, t + h));
         }
         Ok(())
@@ -277,9 +290,7 @@ impl Simulation {
     }
 
     fn record_row(&mut self, t: f64) {
-        let now = &self.now;
-        self.recording
-            .push_row(t, self.recorded.iter().map(|&i| now[i]));
+        self.recording.push_gathered(t, &self.now, &self.recorded);
     }
 
     /// setup_experiment and the initialization protocol: all units enter initialization;
@@ -358,7 +369,11 @@ impl Simulation {
             } => self.iterate_step(t, h, tolerance, max_iterations, hold)?,
         }
         self.step += 1;
-        if self.step % self.desc.record_every as u64 == 0 || self.step == self.n_steps {
+        self.until_record -= 1;
+        if self.until_record == 0 || self.step == self.n_steps {
+            if self.until_record == 0 {
+                self.until_record = self.desc.record_every as u64;
+            }
             self.record_row(t_next);
         }
         Ok(())
@@ -505,6 +520,39 @@ impl Simulation {
                     .map(|(s, d)| (s.name.clone(), d.as_secs_f64()))
                     .collect::<BTreeMap<_, _>>()
             }),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::all_finite;
+
+    #[test]
+    fn all_finite_refuses_exactly_nan_and_infinities() {
+        let finite = [
+            0.0,
+            -0.0,
+            1.0,
+            -3.5e300,
+            f64::MAX,
+            f64::MIN,
+            f64::MIN_POSITIVE,
+            5e-324,
+            -5e-324,
+        ];
+        assert!(all_finite(&finite));
+        assert!(all_finite(&[]));
+        for bad in [f64::NAN, -f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            for k in 0..finite.len() {
+                let mut v = finite.to_vec();
+                v.insert(k, bad);
+                assert!(!all_finite(&v), "{bad} at {k}");
+            }
+        }
+        // every exponent below the all-ones one is finite
+        for e in 0..0x7ffu64 {
+            assert!(all_finite(&[f64::from_bits(e << 52 | 0xf_ffff_ffff_ffff)]));
         }
     }
 }

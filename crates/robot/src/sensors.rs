@@ -44,13 +44,26 @@ impl EncoderParams {
     /// nearest multiple of the resolution).
     #[inline]
     pub fn count(&self, theta: f64) -> i64 {
-        pulsr_robot_model::floor_i64(theta / self.resolution() + 0.5)
+        self.count_at(theta, self.resolution())
+    }
+
+    /// [`count`](Self::count) with the [`resolution`](Self::resolution) `res` (rad) given
+    /// (computed once by a caller that reads the encoders every step).
+    #[inline]
+    pub fn count_at(&self, theta: f64, res: f64) -> i64 {
+        pulsr_robot_model::floor_i64(theta / res + 0.5)
     }
 
     /// The angle a count stands for (rad).
     #[inline]
     pub fn angle(&self, count: i64) -> f64 {
-        count as f64 * self.resolution()
+        self.angle_at(count, self.resolution())
+    }
+
+    /// [`angle`](Self::angle) with the resolution `res` (rad) given.
+    #[inline]
+    pub fn angle_at(&self, count: i64, res: f64) -> f64 {
+        count as f64 * res
     }
 
     pub fn validate(&self) -> Result<(), String> {

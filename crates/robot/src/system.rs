@@ -286,6 +286,21 @@ pub struct PulsrSystem {
     /// bit for bit.
     #[serde(default)]
     trig: TrigCache,
+    /// The encoders' resolution (rad per count) from the configuration; 0 = not computed
+    /// (a state saved without it).
+    #[serde(default)]
+    encoder_res: EncoderResolution,
+}
+
+/// A cached [`EncoderParams::resolution`]: a pure function of the configuration, so it takes
+/// no part in comparisons.
+#[derive(Debug, Clone, Copy, Default, Serialize, Deserialize)]
+struct EncoderResolution(f64);
+
+impl PartialEq for EncoderResolution {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
 }
 
 /// A cache of [`JointTrig`], with the number of steps it has been carried by rotation since
@@ -356,6 +371,7 @@ impl PulsrSystem {
             outputs: PulsrOutputs::default(),
             energy: EnergyLedger::default(),
             trig: TrigCache::default(),
+            encoder_res: EncoderResolution(config.encoder.resolution()),
             config,
         })
     }
@@ -517,10 +533,29 @@ impl PulsrSystem {
         self.energy
     }
 
+    /// The encoders' angles at the current joint angles. At the start of a step the state is
+    /// the one the outputs were refreshed at, whose readings are already in the outputs.
+    #[inline]
     fn encoder_angles(&self) -> [f64; 2] {
-        let e = &self.config.encoder;
         let q = self.plant.state.q;
-        [e.angle(e.count(q[0])), e.angle(e.count(q[1]))]
+        if q == self.outputs.theta {
+            return self.outputs.encoder_theta;
+        }
+        let res = self.encoder_resolution();
+        let e = &self.config.encoder;
+        [
+            e.angle_at(e.count_at(q[0], res), res),
+            e.angle_at(e.count_at(q[1], res), res),
+        ]
+    }
+
+    /// [`EncoderParams::resolution`] of the configuration, computed once.
+    #[inline]
+    fn encoder_resolution(&self) -> f64 {
+        match self.encoder_res.0 {
+            r if r > 0.0 => r,
+            _ => self.config.encoder.resolution(),
+        }
     }
 
     /// sin/cos of the current joint angles: the cached ones when the state has not moved.
@@ -554,14 +589,19 @@ impl PulsrSystem {
             }
         };
         let ee = self.plant.kinematics_trig(&trig);
+        let res = self.encoder_resolution();
         let e = &self.config.encoder;
         let o = &mut self.outputs;
         o.ee_pos = ee.x;
         o.ee_vel = ee.v;
+        // theta and encoder_theta change together only here (encoder_angles relies on it)
         o.theta = s.q;
         o.omega = s.qd;
-        o.encoder_count = [e.count(s.q[0]), e.count(s.q[1])];
-        o.encoder_theta = [e.angle(o.encoder_count[0]), e.angle(o.encoder_count[1])];
+        o.encoder_count = [e.count_at(s.q[0], res), e.count_at(s.q[1], res)];
+        o.encoder_theta = [
+            e.angle_at(o.encoder_count[0], res),
+            e.angle_at(o.encoder_count[1], res),
+        ];
         let g = &self.config.robot.geometry;
         let sphi = ee.sphi.abs();
         o.singular =

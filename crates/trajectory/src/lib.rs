@@ -239,13 +239,23 @@ impl PathSpec {
             PathSpec::Circle(s) => (s.orientation, s.period, s.start_phase, s.centre),
             PathSpec::Line(s) => (s.orientation, s.period, s.start_phase, s.centre),
         };
+        let inv_period = 1.0 / period;
+        let (speed, sign) = match (&kind, self) {
+            (Kind::Ellipse(e), PathSpec::Ellipse(s)) => (
+                e.perimeter() * inv_period,
+                if s.clockwise { -1.0 } else { 1.0 },
+            ),
+            _ => (0.0, 1.0),
+        };
         Ok(Path {
             spec: *self,
             kind,
             centre,
             rot: [orientation.cos(), orientation.sin()],
-            inv_period: 1.0 / period,
+            inv_period,
             start_phase,
+            speed,
+            sign,
         })
     }
 }
@@ -266,6 +276,23 @@ pub struct Path {
     rot: [f64; 2],
     inv_period: f64,
     start_phase: f64,
+    /// Ellipse: the speed along the arc (m/s) and the direction sign (-1 clockwise), worked
+    /// out once (0 and 1 for the other shapes).
+    speed: f64,
+    sign: f64,
+}
+
+/// `x.floor()` for every `x` (signed zeros, NaN and infinities included), inline: without
+/// SSE4.1 `f64::floor` is a library call, once per sample.
+#[inline]
+fn floor_f64(x: f64) -> f64 {
+    // 2^52: from here on every f64 is a whole number
+    if x.is_nan() || x.abs() >= 4_503_599_627_370_496.0 {
+        return x.floor();
+    }
+    let t = x as i64 as f64;
+    let f = if t > x { t - 1.0 } else { t };
+    f.copysign(x)
 }
 
 impl Path {
@@ -293,17 +320,13 @@ impl Path {
     #[inline]
     pub fn sample(&self, t: f64) -> Sample {
         let laps = self.start_phase + t * self.inv_period;
-        let lap = laps.floor();
+        let lap = floor_f64(laps);
         let mut phase = laps - lap;
         if phase >= 1.0 {
             phase = 0.0; // rounding of laps - floor(laps) just below an integer
         }
         let (p, v, a) = match (&self.kind, &self.spec) {
-            (Kind::Ellipse(e), PathSpec::Ellipse(s)) => {
-                let speed = e.perimeter() * self.inv_period;
-                let sign = if s.clockwise { -1.0 } else { 1.0 };
-                e.local(phase, speed, sign)
-            }
+            (Kind::Ellipse(e), PathSpec::Ellipse(_)) => e.local(phase, self.speed, self.sign),
             (Kind::Circle, PathSpec::Circle(s)) => {
                 let w = TAU * self.inv_period;
                 let sign = if s.clockwise { -1.0 } else { 1.0 };
@@ -338,5 +361,40 @@ impl Path {
             phase,
             lap,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::floor_f64;
+
+    #[test]
+    fn inline_floor_matches_the_library() {
+        let mut xs = vec![
+            0.0,
+            -0.0,
+            0.5,
+            -0.5,
+            1.0,
+            -1.0,
+            1.0 - f64::EPSILON / 2.0,
+            -1e-300,
+            5e-324,
+            4_503_599_627_370_495.5,
+            -4_503_599_627_370_495.5,
+            4_503_599_627_370_496.0,
+            1e300,
+            -1e300,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+        ];
+        for k in 0..10_000 {
+            let x = (k as f64 - 5000.0) * 0.000_731 * (1.0 + k as f64);
+            xs.extend([x, x.next_up(), x.next_down()]);
+        }
+        for x in xs {
+            assert_eq!(floor_f64(x).to_bits(), x.floor().to_bits(), "{x}");
+        }
+        assert!(floor_f64(f64::NAN).is_nan());
     }
 }
