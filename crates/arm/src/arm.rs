@@ -154,6 +154,10 @@ pub struct VirtualArm {
     /// Moment arms (m) about the shoulder and the elbow at the current state.
     scratch_r0: Vec<f64>,
     scratch_r1: Vec<f64>,
+    /// Each muscle's torques (N m) about the shoulder and the elbow, summed in order.
+    scratch_tq0: Vec<f64>,
+    scratch_tq1: Vec<f64>,
+    scratch_stretch: Vec<f64>,
     /// The model's paths as arrays (built with the arm, as `soa`).
     path_soa: PathSoa,
     /// Control-tick scratch: moment arms (m) at the feed-forward posture, musculotendon
@@ -346,6 +350,9 @@ impl VirtualArm {
             scratch_guess: vec![0.0; n],
             scratch_r0: vec![0.0; n],
             scratch_r1: vec![0.0; n],
+            scratch_tq0: vec![0.0; n],
+            scratch_tq1: vec![0.0; n],
+            scratch_stretch: vec![0.0; n],
             path_soa: PathSoa::new(&model.paths),
             tick_r0: vec![0.0; n],
             tick_r1: vec![0.0; n],
@@ -538,7 +545,7 @@ impl VirtualArm {
             *v = 0.0;
         }
         self.set_posture(q, qd, &vec![self.subject.error.cocontraction; n]);
-        self.push_histories();
+        self.push_histories(true);
         // Two passes: the first finds the wanted activations, the second starts from them.
         self.control_tick();
         let a0 = self.a_cmd.clone();
@@ -546,7 +553,7 @@ impl VirtualArm {
         self.sensed.clear();
         self.reflex.clear();
         self.stretch.clear();
-        self.push_histories();
+        self.push_histories(true);
         for i in 0..n {
             self.noise[i] = self.rng.normal();
         }
@@ -558,7 +565,9 @@ impl VirtualArm {
         self.next_tick = t0 + self.subject.controller.control_interval;
     }
 
-    fn push_histories(&mut self) {
+    /// Append the current sample to the histories; the stretch signal's only when `stretch`
+    /// (a step writes it from its own loop).
+    fn push_histories(&mut self, stretch: bool) {
         let tg = self.target.ahead(self.t - self.target_time);
         let h = self.sensed.push_slot(self.t);
         h[H_Q] = self.q[0];
@@ -579,7 +588,7 @@ impl VirtualArm {
         }
         // Spindle-like stretch of every muscle against its planned length (healthy reflexes).
         let z = &self.subject.impedance;
-        if z.reflex_short_gain > 0.0 || z.reflex_long_gain > 0.0 {
+        if stretch && (z.reflex_short_gain > 0.0 || z.reflex_long_gain > 0.0) {
             let n = self.model.len();
             simd_loops::stretch(
                 &simd_loops::Stretch {
@@ -956,7 +965,11 @@ impl VirtualArm {
         std::mem::swap(&mut self.x_prev, &mut self.x);
         std::mem::swap(&mut self.x, &mut self.x_new);
         // Planned lengths at the end of this step; a relaxed arm plans nothing, so its muscles
-        // show only their Hill force.
+        // show only their Hill force. The stretch signal of the sample at the end of the step
+        // (push_histories' for it) comes from the same loop (into scratch when the healthy
+        // reflexes are off: it costs less than a second loop).
+        let z = &self.subject.impedance;
+        let stretch_push = z.reflex_short_gain > 0.0 || z.reflex_long_gain > 0.0;
         let after = simd_loops::AfterSolve {
             paths: &self.path_soa,
             q,
@@ -970,10 +983,19 @@ impl VirtualArm {
             len: &self.scratch_l[..n],
             lam: &self.lam[..n],
             lam_dot: &self.lam_dot[..n],
+            w: z.reflex_velocity_weight,
+            lceopt: self.soa.lceopt(),
         };
         let out = simd_loops::AfterOut {
             vfib: &mut self.vfib[..n],
             force: &mut self.force[..n],
+            tq0: &mut self.scratch_tq0[..n],
+            tq1: &mut self.scratch_tq1[..n],
+            stretch: if stretch_push {
+                self.stretch.push_slot(self.t + h)
+            } else {
+                &mut self.scratch_stretch[..n]
+            },
             ldot: &mut self.ldot[..n],
             r0: &mut self.scratch_r0[..n],
             r1: &mut self.scratch_r1[..n],
@@ -981,16 +1003,12 @@ impl VirtualArm {
         simd_loops::after_solve(&after, out);
         // The torque in the muscles' order (a sequential sum, as before vectorising).
         let mut tau_m = [0.0; 2];
-        for ((r0, r1), f) in self.scratch_r0[..n]
-            .iter()
-            .zip(&self.scratch_r1[..n])
-            .zip(&self.force[..n])
-        {
-            tau_m[0] += r0 * f;
-            tau_m[1] += r1 * f;
+        for (t0, t1) in self.scratch_tq0[..n].iter().zip(&self.scratch_tq1[..n]) {
+            tau_m[0] += t0;
+            tau_m[1] += t1;
         }
         self.tau_muscle = tau_m;
         self.t += h;
-        self.push_histories();
+        self.push_histories(false);
     }
 }

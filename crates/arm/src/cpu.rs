@@ -24,3 +24,29 @@ pub fn vector_paths() -> bool {
         false
     }
 }
+
+/// `VIS fn NAME(ARGS)`: runs `BODY(ARGS)` compiled for AVX2 when [`vector_paths`] says so,
+/// else as compiled for the baseline target. The body is `#[inline(always)]`, so each path is
+/// the same source compiled twice.
+macro_rules! dispatch {
+    ($(#[$doc:meta])* $vis:vis $name:ident => $body:ident($($arg:ident: $ty:ty),* $(,)?)) => {
+        $(#[$doc])*
+        #[inline]
+        #[allow(clippy::too_many_arguments)]
+        $vis fn $name($($arg: $ty),*) {
+            #[cfg(target_arch = "x86_64")]
+            if crate::cpu::vector_paths() {
+                #[target_feature(enable = "avx2")]
+                #[allow(clippy::too_many_arguments)]
+                unsafe fn avx2($($arg: $ty),*) {
+                    $body($($arg),*)
+                }
+                // SAFETY: vector_paths checked that the CPU has AVX2.
+                unsafe { avx2($($arg),*) };
+                return;
+            }
+            $body($($arg),*)
+        }
+    };
+}
+pub(crate) use dispatch;

@@ -1,6 +1,7 @@
 //! A fixed-capacity history of sampled signals, read back with a delay (sensory and reflex
 //! delays). Allocated once; pushing and reading do not allocate.
 
+use crate::cpu::dispatch;
 use serde::{Deserialize, Serialize};
 
 /// Ring buffer of `width` signals sampled at increasing times.
@@ -120,7 +121,7 @@ impl History {
 
     /// [`History::at`] for a caller that reads at a fixed delay behind the newest sample, one
     /// sample pushed between reads: `hint` keeps the slot the last read found, and this read
-    /// checks that slot's successor and the slot itself first (two comparisons each) before
+    /// checks the next two slots and that slot itself first (two comparisons each) before
     /// searching. Any `hint` value gives the same result (it only saves the search); a new
     /// caller starts from 0.
     #[inline]
@@ -129,10 +130,16 @@ impl History {
             out[..self.width].iter_mut().for_each(|v| *v = 0.0);
             return;
         }
+        // One sample pushed since: the answer moved on by one slot, or by none or two where
+        // the delayed time lands within rounding of a sample time (1 ms steps and delays in
+        // whole ms do).
         let h = (*hint).min(self.cap - 1);
         let next = if h + 1 == self.cap { 0 } else { h + 1 };
+        let next2 = if next + 1 == self.cap { 0 } else { next + 1 };
         let i = if self.is_newest_not_after(next, t) {
             next
+        } else if self.is_newest_not_after(next2, t) {
+            next2
         } else if self.is_newest_not_after(h, t) {
             h
         } else {
@@ -179,8 +186,19 @@ impl History {
             0.0
         };
         let b = &self.data[j * w..j * w + w];
-        for ((o, a), b) in out[..w].iter_mut().zip(a).zip(b) {
-            *o = a + s * (b - a);
-        }
+        lerp(a, b, s, &mut out[..w]);
+    }
+}
+
+dispatch!(
+    /// out = a + s (b - a), element by element.
+    lerp => lerp_body(a: &[f64], b: &[f64], s: f64, out: &mut [f64]));
+
+#[inline(always)]
+fn lerp_body(a: &[f64], b: &[f64], s: f64, out: &mut [f64]) {
+    let n = out.len();
+    let (a, b) = (&a[..n], &b[..n]);
+    for k in 0..n {
+        out[k] = a[k] + s * (b[k] - a[k]);
     }
 }

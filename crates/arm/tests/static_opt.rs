@@ -231,3 +231,50 @@ fn arm_torques_are_met_with_the_real_muscle_columns() {
         assert!(objective(&a) <= objective(&reference) * (1.0 + 1e-7));
     }
 }
+
+#[test]
+fn array_passes_solve_bit_for_bit_as_the_one_muscle_loop() {
+    // Feasible and infeasible torques, tight and loose bounds, warm starts carried from solve
+    // to solve (as the arm's control ticks do), on the vector passes where the CPU has AVX2
+    // and on the scalar ones, against the one-muscle-at-a-time reference.
+    let mut rng = Rng::new(11);
+    for scalar in [false, true] {
+        pulsr_arm::cpu::set_scalar_only(scalar);
+        for n in [1, 3, 16, 17] {
+            let (mut fast, mut slow) = (StaticOptimizer::default(), StaticOptimizer::default());
+            for case in 0..80 {
+                let cols = random_cols(&mut rng, n);
+                let scale = if case % 7 == 3 { 400.0 } else { 30.0 };
+                let b = [scale * (rng.uniform() - 0.5), scale * (rng.uniform() - 0.5)];
+                let floor = if case % 2 == 0 { 0.0 } else { 0.05 };
+                let lb = vec![floor; n];
+                let ub: Vec<f64> = (0..n)
+                    .map(|i| {
+                        if case % 5 == 1 && i % 4 == 0 {
+                            0.3
+                        } else {
+                            1.0
+                        }
+                    })
+                    .collect();
+                if case % 11 == 0 {
+                    fast.reset();
+                    slow.reset();
+                }
+                let (mut a_fast, mut a_slow) = (vec![f64::NAN; n], vec![f64::NAN; n]);
+                let rf = fast.solve(&cols, b, &lb, &ub, &mut a_fast);
+                let rs = slow.solve_reference(&cols, b, &lb, &ub, &mut a_slow);
+                assert_eq!(rf.iterations, rs.iterations, "n {n} case {case}");
+                assert_eq!(rf.converged, rs.converged, "n {n} case {case}");
+                assert_eq!(
+                    rf.shortfall.map(f64::to_bits),
+                    rs.shortfall.map(f64::to_bits),
+                    "n {n} case {case}"
+                );
+                let bits = |a: &[f64]| a.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+                assert_eq!(bits(&a_fast), bits(&a_slow), "n {n} case {case}");
+            }
+        }
+    }
+    pulsr_arm::cpu::set_scalar_only(false);
+}

@@ -6,35 +6,12 @@
 use crate::impedance::{muscle_force, reflex_excitation, Impedance};
 use crate::path::PathSoa;
 
-/// `pub(super) fn NAME(ARGS)`: runs `BODY(ARGS)` compiled for AVX2 when
-/// [`crate::cpu::vector_paths`] says so, else as compiled for the baseline target. The body is
-/// `#[inline(always)]`, so each path is the same source compiled twice.
-macro_rules! dispatch {
-    ($(#[$doc:meta])* $name:ident => $body:ident($($arg:ident: $ty:ty),* $(,)?)) => {
-        $(#[$doc])*
-        #[inline]
-        #[allow(clippy::too_many_arguments)]
-        pub(super) fn $name($($arg: $ty),*) {
-            #[cfg(target_arch = "x86_64")]
-            if crate::cpu::vector_paths() {
-                #[target_feature(enable = "avx2")]
-                #[allow(clippy::too_many_arguments)]
-                unsafe fn avx2($($arg: $ty),*) {
-                    $body($($arg),*)
-                }
-                // SAFETY: vector_paths checked that the CPU has AVX2.
-                unsafe { avx2($($arg),*) };
-                return;
-            }
-            $body($($arg),*)
-        }
-    };
-}
+use crate::cpu::dispatch;
 
 dispatch!(
     /// Activations `a` over the step with the excitations `u` held and the decay factors
     /// `decay`: a = u + (a - u) decay.
-    follow => follow_body(u: &[f64], decay: &[f64], a: &mut [f64]));
+    pub(super) follow => follow_body(u: &[f64], decay: &[f64], a: &mut [f64]));
 
 #[inline(always)]
 fn follow_body(u: &[f64], decay: &[f64], a: &mut [f64]) {
@@ -49,7 +26,7 @@ dispatch!(
     /// Activations over the step with the excitation held (`act` from `exc` and the decay factors
     /// `decay`), the Newton warm starts `guess` = 2 x - x_prev (L_CEopt) and the musculotendon
     /// lengths `len` (m) at the posture `q` at the end of the step.
-    before_solve => before_solve_body(
+    pub(super) before_solve => before_solve_body(
         paths: &PathSoa,
         q: [f64; 2],
         exc: &[f64],
@@ -105,47 +82,113 @@ pub(super) struct AfterSolve<'a> {
     pub len: &'a [f64],
     pub lam: &'a [f64],
     pub lam_dot: &'a [f64],
+    /// The stretch signal's velocity weight (s) and L_CEopt (m) (the signal as [`stretch`]
+    /// computes it; `dt` is the time since the plan at the end of the step).
+    pub w: f64,
+    pub lceopt: &'a [f64],
 }
 
 /// What it writes: the fibre velocities (L_CEopt/s), the forces (N), the lengthening rates
-/// (m/s) and the moment arms (m) about the shoulder and the elbow.
+/// (m/s), the moment arms (m) about the shoulder and the elbow, each muscle's torques about
+/// them (N m, r0 F and r1 F, to be summed in the muscles' order) and the stretch signal
+/// (L_CEopt).
 pub(super) struct AfterOut<'a> {
     pub vfib: &'a mut [f64],
     pub force: &'a mut [f64],
+    pub tq0: &'a mut [f64],
+    pub tq1: &'a mut [f64],
+    pub stretch: &'a mut [f64],
     pub ldot: &'a mut [f64],
     pub r0: &'a mut [f64],
     pub r1: &'a mut [f64],
 }
 
 dispatch!(
-    /// The fibre velocities, moment arms, lengthening rates and the total muscle forces.
-    after_solve => after_solve_body(a: &AfterSolve, o: AfterOut));
+    /// The fibre velocities, moment arms, lengthening rates, the total muscle forces, their
+    /// torques and the stretch signal.
+    pub(super) after_solve => after_solve_body(a: &AfterSolve, o: AfterOut));
 
 #[inline(always)]
 fn after_solve_body(a: &AfterSolve, o: AfterOut) {
     let n = a.x.len();
-    let (x, x_prev, force_hill) = (&a.x[..n], &a.x_prev[..n], &a.force_hill[..n]);
-    let (vfib, force, ldot) = (&mut o.vfib[..n], &mut o.force[..n], &mut o.ldot[..n]);
-    let (r0, r1) = (&mut o.r0[..n], &mut o.r1[..n]);
-    let (len, lam, lam_dot) = (&a.len[..n], &a.lam[..n], &a.lam_dot[..n]);
+    let (x, x_prev) = (&a.x[..n], &a.x_prev[..n]);
+    let vfib = &mut o.vfib[..n];
     let h = a.h;
     for i in 0..n {
         vfib[i] = (x[i] - x_prev[i]) / h;
     }
-    a.paths.moment_arms(a.q, r0, r1);
-    let qd = a.qd;
+    a.paths.moment_arms(a.q, &mut o.r0[..n], &mut o.r1[..n]);
+    let n = a.x.len();
+    let f = Forces {
+        z: a.impedance.unwrap_or_default(),
+        qd: a.qd,
+        dt: a.dt,
+        w: a.w,
+    };
+    let (r0, r1, fh) = (&o.r0[..n], &o.r1[..n], &a.force_hill[..n]);
+    let (len, lam, lam_dot, lceopt) = (&a.len[..n], &a.lam[..n], &a.lam_dot[..n], &a.lceopt[..n]);
+    let (force, ldot, e) = (&mut o.force[..n], &mut o.ldot[..n], &mut o.stretch[..n]);
+    let (tq0, tq1) = (&mut o.tq0[..n], &mut o.tq1[..n]);
+    if a.impedance.is_some() {
+        forces::<true>(
+            &f, r0, r1, fh, len, lam, lam_dot, lceopt, force, ldot, e, tq0, tq1,
+        )
+    } else {
+        forces::<false>(
+            &f, r0, r1, fh, len, lam, lam_dot, lceopt, force, ldot, e, tq0, tq1,
+        )
+    }
+}
+
+/// The scalars of [`forces`].
+struct Forces {
+    z: Impedance,
+    qd: [f64; 2],
+    dt: f64,
+    w: f64,
+}
+
+/// The rest of [`after_solve_body`] once the moment arms `r0`, `r1` are known, with the
+/// impedance on (`IMP`) or off: lengthening rates, forces, the stretch signal `e` and the
+/// torques `tq0`, `tq1`. (The slices are arguments, not fields, so that the compiler knows
+/// that they do not overlap, and vectorises.)
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn forces<const IMP: bool>(
+    f: &Forces,
+    r0: &[f64],
+    r1: &[f64],
+    force_hill: &[f64],
+    len: &[f64],
+    lam: &[f64],
+    lam_dot: &[f64],
+    lceopt: &[f64],
+    force: &mut [f64],
+    ldot: &mut [f64],
+    e: &mut [f64],
+    tq0: &mut [f64],
+    tq1: &mut [f64],
+) {
+    let n = r0.len();
+    let (r1, force_hill) = (&r1[..n], &force_hill[..n]);
+    let (len, lam, lam_dot, lceopt) = (&len[..n], &lam[..n], &lam_dot[..n], &lceopt[..n]);
+    let (force, ldot, e) = (&mut force[..n], &mut ldot[..n], &mut e[..n]);
+    let (tq0, tq1) = (&mut tq0[..n], &mut tq1[..n]);
+    let (z, qd, dt, w) = (&f.z, f.qd, f.dt, f.w);
     for i in 0..n {
         ldot[i] = -(r0[i] * qd[0] + r1[i] * qd[1]);
-    }
-    match a.impedance {
-        Some(z) => {
-            let dt = a.dt;
-            for i in 0..n {
-                let dl = len[i] - (lam[i] + lam_dot[i] * dt);
-                force[i] = muscle_force(&z, force_hill[i], dl, ldot[i] - lam_dot[i]);
-            }
-        }
-        None => force.copy_from_slice(force_hill),
+        // length and rate errors against the plan (the impedance's and the spindles')
+        let dl = len[i] - (lam[i] + lam_dot[i] * dt);
+        let dv = ldot[i] - lam_dot[i];
+        let fi = if IMP {
+            muscle_force(z, force_hill[i], dl, dv)
+        } else {
+            force_hill[i]
+        };
+        force[i] = fi;
+        tq0[i] = r0[i] * fi;
+        tq1[i] = r1[i] * fi;
+        e[i] = (dl + w * dv) / lceopt[i];
     }
 }
 
@@ -165,7 +208,7 @@ pub(super) struct Stretch<'a> {
 dispatch!(
     /// The stretch signal of every muscle (L_CEopt) into `out`:
     /// (l - (lambda + lambda' dt) + w (l' - lambda')) / L_CEopt.
-    stretch => stretch_body(a: &Stretch, out: &mut [f64]));
+    pub(super) stretch => stretch_body(a: &Stretch, out: &mut [f64]));
 
 #[inline(always)]
 fn stretch_body(a: &Stretch, out: &mut [f64]) {
@@ -183,7 +226,7 @@ dispatch!(
     /// The healthy stretch reflexes added to the excitations and the result clipped to [0, 1]:
     /// `exc[i] = (exc[i] + reflex_excitation(z, a_cmd[i], e_short[i], e_long[i])).clamp(0, 1)`,
     /// or only the clip when `z` is None (reflexes off).
-    add_reflex_clamp => add_reflex_clamp_body(
+    pub(super) add_reflex_clamp => add_reflex_clamp_body(
         z: Option<&Impedance>,
         a_cmd: &[f64],
         e_short: &[f64],
