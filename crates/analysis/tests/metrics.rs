@@ -137,6 +137,109 @@ fn grid_search_equals_brute_force_everywhere() {
     }
 }
 
+/// Every field of two nearest points, bit for bit.
+fn same_bits(a: &Nearest, b: &Nearest) -> bool {
+    a.segment == b.segment
+        && a.distance.to_bits() == b.distance.to_bits()
+        && a.t.to_bits() == b.t.to_bits()
+        && a.point[0].to_bits() == b.point[0].to_bits()
+        && a.point[1].to_bits() == b.point[1].to_bits()
+}
+
+#[test]
+fn hinted_search_equals_the_grid_search_bit_for_bit() {
+    // The hinted search usually skips the grid (a walk, then the segments near the walk's,
+    // the rest bounded away); it must give the grid search's exact answer, including which
+    // of two tied segments and the last bit of the distance, since trials.csv prints them
+    // and each answer is the next sample's hint. Paths: the experiment's ellipse, an open
+    // wavy line (ends), a closed star (concave corners, the bounds fail near them), a short
+    // closed square (too few segments for the bounds).
+    let a = 0.11;
+    let b = a * (1.0f64 - 0.94 * 0.94).sqrt();
+    let star = |s: f64| {
+        let th = 2.0 * PI * s;
+        let r = 0.05 * (1.0 + 0.4 * (5.0 * th).cos());
+        [r * th.cos(), r * th.sin()]
+    };
+    let paths = vec![
+        Polyline::from_fn(2000, true, |s| {
+            [
+                -0.35 + b * (2.0 * PI * s).cos(),
+                0.45 + a * (2.0 * PI * s).sin(),
+            ]
+        })
+        .unwrap(),
+        Polyline::from_fn(777, false, |s| [0.3 * s, 0.01 * (20.0 * s).sin()]).unwrap(),
+        Polyline::from_fn(1500, true, star).unwrap(),
+        Polyline::new(vec![[0.0, 0.0], [0.1, 0.0], [0.1, 0.1], [0.0, 0.1]], true).unwrap(),
+    ];
+    let mut rng = SplitMix(2024);
+    for path in paths {
+        let index = PathIndex::new(path.clone());
+        let v = path.vertices();
+        let n = path.segment_count();
+        // A hand-like track: small steps along the path at a wandering offset (up to 8 mm,
+        // past where the bounds hold), the previous answer as the hint.
+        let mut hint = 0;
+        let mut off = 0.0;
+        for i in 0..20_000 {
+            let s = i as f64 * 0.37 % (v.len() - 1) as f64;
+            let (j, f) = (s as usize, s.fract());
+            let (p0, p1) = (v[j], v[j + 1]);
+            off = (off + rng.uniform(-4e-4, 4e-4)).clamp(-0.008, 0.008);
+            let (dx, dy) = (p1[0] - p0[0], p1[1] - p0[1]);
+            let len = dx.hypot(dy);
+            let p = [
+                p0[0] + f * dx - off * dy / len,
+                p0[1] + f * dy + off * dx / len,
+            ];
+            let grid = index.nearest_with_hint_grid(p, hint);
+            let hinted = index.nearest_with_hint(p, hint);
+            assert!(
+                same_bits(&grid, &hinted),
+                "p {p:?} hint {hint}: grid {grid:?} hinted {hinted:?}"
+            );
+            hint = grid.segment;
+        }
+        // Points beyond a vertex on its outward bisector, as near to both segments meeting
+        // there (the walk's answer stands), with hints on either side; and points anywhere
+        // with a random hint.
+        for k in 0..n {
+            let (a0, a1) = path.segment(k);
+            let (_, b1) = path.segment((k + 1) % n);
+            let (ux, uy) = (a1[0] - a0[0], a1[1] - a0[1]);
+            let (wx, wy) = (b1[0] - a1[0], b1[1] - a1[1]);
+            let (lu, lw) = (ux.hypot(uy), wx.hypot(wy));
+            if lu == 0.0 || lw == 0.0 {
+                continue;
+            }
+            // Outward normal sum of the two segments (right-hand normals).
+            let nx = uy / lu + wy / lw;
+            let ny = -ux / lu - wx / lw;
+            let nn = nx.hypot(ny);
+            for d in [1e-4, 5e-4, -5e-4, 2e-3] {
+                let p = [a1[0] + d * nx / nn, a1[1] + d * ny / nn];
+                for h in [k, (k + 1) % n, (k + 3) % n] {
+                    let grid = index.nearest_with_hint_grid(p, h);
+                    let hinted = index.nearest_with_hint(p, h);
+                    assert!(
+                        same_bits(&grid, &hinted),
+                        "tie at vertex {k}, d {d}, hint {h}"
+                    );
+                }
+            }
+            let q = [
+                a1[0] + rng.uniform(-0.02, 0.02),
+                a1[1] + rng.uniform(-0.02, 0.02),
+            ];
+            let h = (k * 7919) % n;
+            let grid = index.nearest_with_hint_grid(q, h);
+            let hinted = index.nearest_with_hint(q, h);
+            assert!(same_bits(&grid, &hinted), "p {q:?} hint {h}");
+        }
+    }
+}
+
 #[test]
 fn open_path_ends_measure_to_the_end_points() {
     let path = Polyline::new(vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0]], false).unwrap();

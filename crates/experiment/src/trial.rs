@@ -270,11 +270,10 @@ pub fn planned_path() -> Result<PathIndex, String> {
 }
 
 /// The columns of a trace that the metrics and the signature read, taken in one pass over
-/// its rows.
+/// its rows into one buffer (column-major: the time, then [`Columns::NAMES`]).
 struct Columns {
-    time: Vec<f64>,
-    /// In the order of [`Columns::NAMES`].
-    v: [Vec<f64>; 11],
+    rows: usize,
+    flat: Vec<f64>,
 }
 
 impl Columns {
@@ -293,8 +292,8 @@ impl Columns {
     ];
 
     fn of(trace: &Recording) -> Result<Columns, String> {
-        let mut at = [0usize; 11];
-        for (a, name) in at.iter_mut().zip(Self::NAMES) {
+        let mut at = [0usize; 12];
+        for (a, name) in at[1..].iter_mut().zip(Self::NAMES) {
             // Row index: the time comes first.
             *a = 1 + trace
                 .names()
@@ -303,16 +302,25 @@ impl Columns {
                 .ok_or_else(|| format!("the trace has no column '{name}'"))?;
         }
         let n = trace.len();
-        let mut time = Vec::with_capacity(n);
-        let mut v: [Vec<f64>; 11] = std::array::from_fn(|_| Vec::with_capacity(n));
+        let mut flat = vec![0.0; at.len() * n];
         for i in 0..n {
             let row = trace.row(i);
-            time.push(row[0]);
-            for (col, &j) in v.iter_mut().zip(&at) {
-                col.push(row[j]);
+            // (Indexing the filled buffer, not pushing to twelve vectors: a third of the cost.)
+            for (k, &j) in at.iter().enumerate() {
+                flat[k * n + i] = row[j];
             }
         }
-        Ok(Columns { time, v })
+        Ok(Columns { rows: n, flat })
+    }
+
+    /// The time (s).
+    fn time(&self) -> &[f64] {
+        &self.flat[..self.rows]
+    }
+
+    /// The columns of [`Columns::NAMES`], in its order.
+    fn v(&self) -> [&[f64]; 11] {
+        std::array::from_fn(|k| &self.flat[(k + 1) * self.rows..(k + 2) * self.rows])
     }
 }
 
@@ -327,8 +335,8 @@ pub fn metrics(
 
 fn metrics_of(spec: &TrialSpec, c: &Columns, path: &PathIndex) -> Result<TrialRecord, String> {
     let e = |x: pulsr_analysis::AnalysisError| x.to_string();
-    let time = &c.time;
-    let [tx, ty, hx, hy, hvx, hvy, fx, fy, t1, t2, _] = &c.v;
+    let time = c.time();
+    let [tx, ty, hx, hy, hvx, hvy, fx, fy, t1, t2, _] = c.v();
     let hand = PlanarSeries::new("hand", hx, hy).map_err(e)?;
     let target = PlanarSeries::new("target", tx, ty).map_err(e)?;
     let vel = PlanarSeries::new("hand velocity", hvx, hvy).map_err(e)?;
@@ -406,7 +414,7 @@ pub fn signature(trace: &Recording) -> Result<Signature, String> {
 }
 
 fn signature_of(c: &Columns) -> Signature {
-    let [tx, ty, hx, _, hvx, hvy, _, _, _, _, elbow_v] = &c.v;
+    let [tx, ty, hx, _, hvx, hvy, _, _, _, _, elbow_v] = c.v();
     let tvy = target_vy(ty);
     let cx = setup::ELLIPSE_CENTRE[0];
     let (mut hin, mut tin, mut hout, mut tout) = (0.0, 0.0, 0.0, 0.0);

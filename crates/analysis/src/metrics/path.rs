@@ -171,7 +171,39 @@ pub struct PathIndex {
     /// Each cell's segments in runs of up to [`GROUP`], with a circle around each run: a
     /// query skips a run whose circle lies farther than the best distance so far.
     groups: Vec<Group>,
+    /// The hinted search's bounds (see [`Local`]); `None` for paths too short for them.
+    local: Option<Local>,
 }
+
+/// What the hinted search needs beside the grid ([`PathIndex::nearest_local`]): the segments
+/// in index order and, per segment `k`, bounds that show every segment farther than a few
+/// indices from `k` to lie farther from a point near `k` than `k` itself:
+/// - segments `k + w + 1 ..= k + FAR` (and `k - FAR ..= k - w - 1`) lie beyond a line across
+///   the path: each of their points `x` has `(x - a_k) . u_k >= ahead[k]` (`<= behind[k]`),
+///   `u_k` the unit direction of segment `k`, so their distance from `p` is at least
+///   `ahead[k] - (p - a_k) . u_k` (`(p - a_k) . u_k - behind[k]`); for `w` in [`NEAR`];
+/// - segments in runs ([`LEAF`] by index) more than [`FAR_LEAVES`] runs away lie at least
+///   `clearance[k / LEAF]` from segment `k`'s run.
+#[derive(Debug, Clone)]
+struct Local {
+    segs: Vec<Seg>,
+    unit: Vec<[f64; 2]>,
+    /// `[w-index][k]`.
+    ahead: [Vec<f64>; 2],
+    behind: [Vec<f64>; 2],
+    clearance: Vec<f64>,
+}
+
+/// Index distances within which the hinted search checks every segment: first the smaller,
+/// then, when its bound does not hold, the larger.
+const NEAR: [usize; 2] = [3, 8];
+/// Segments per run for the clearance bound.
+const LEAF: usize = 4;
+/// Runs on either side that the clearance bound leaves out.
+const FAR_LEAVES: usize = 8;
+/// Index distance the line bounds cover: every segment within [`FAR_LEAVES`] runs of
+/// segment `k`'s run is within this many indices of `k`.
+const FAR: usize = (FAR_LEAVES + 1) * LEAF;
 
 /// Segments per [`Group`].
 const GROUP: usize = 4;
@@ -212,6 +244,148 @@ struct Seg {
     d: [f64; 2],
     inv_len2: f64,
     index: usize,
+}
+
+impl Seg {
+    /// Squared distance from `p`, the nearest point and its parameter `t` in [0, 1]: the
+    /// arithmetic of the grid and local searches (a walk's [`point_segment`] divides).
+    #[inline]
+    fn d2(&self, p: [f64; 2]) -> (f64, [f64; 2], f64) {
+        let g = self;
+        let t =
+            (((p[0] - g.a[0]) * g.d[0] + (p[1] - g.a[1]) * g.d[1]) * g.inv_len2).clamp(0.0, 1.0);
+        let q = [g.a[0] + t * g.d[0], g.a[1] + t * g.d[1]];
+        let (ex, ey) = (p[0] - q[0], p[1] - q[1]);
+        (ex * ex + ey * ey, q, t)
+    }
+}
+
+impl Local {
+    /// The bounds of `path` with its segments `segs` in index order; `None` when the path
+    /// has too few segments for them (every search then takes the grid).
+    fn new(path: &Polyline, segs: Vec<Seg>) -> Option<Local> {
+        let n = segs.len();
+        if n <= 2 * (FAR + LEAF) || n / LEAF <= 2 * FAR_LEAVES + 1 {
+            return None;
+        }
+        let closed = path.is_closed();
+        let unit: Vec<[f64; 2]> = segs
+            .iter()
+            .map(|g| {
+                let len = (g.d[0] * g.d[0] + g.d[1] * g.d[1]).sqrt();
+                if len > 0.0 {
+                    [g.d[0] / len, g.d[1] / len]
+                } else {
+                    [0.0, 0.0] // a point: its bounds below are 0 and fail
+                }
+            })
+            .collect();
+        let v = path.vertices();
+        let nv = v.len() as isize;
+        // Vertex i (wrapping on a closed path; |i| < 2 n).
+        let vertex = |i: isize| {
+            let i = if i < 0 {
+                i + nv
+            } else if i >= nv {
+                i - nv
+            } else {
+                i
+            };
+            v[i as usize]
+        };
+        // Shrunk by far more than their rounding (1e-12 relative to 1 m).
+        let slack = |x: f64| {
+            if x.is_finite() {
+                1e-12 * (1.0 + x.abs())
+            } else {
+                0.0
+            }
+        };
+        let safe_lo = |x: f64| x - slack(x);
+        let safe_hi = |x: f64| x + slack(x);
+        // Segments j0..=j1 (possibly past an end) clipped to those that exist on an open
+        // path, as the vertices that bound their points (j0 ..= j1 + 1).
+        let span = |j0: isize, j1: isize| -> Option<(isize, isize)> {
+            let (j0, j1) = if closed {
+                (j0, j1)
+            } else {
+                (j0.max(0), j1.min(n as isize - 1))
+            };
+            (j0 <= j1).then_some((j0, j1 + 1))
+        };
+        let mut ahead = [vec![0.0; n], vec![0.0; n]];
+        let mut behind = [vec![0.0; n], vec![0.0; n]];
+        for k in 0..n {
+            let (a, u) = (segs[k].a, unit[k]);
+            let along = |i: isize| {
+                let x = vertex(i);
+                (x[0] - a[0]) * u[0] + (x[1] - a[1]) * u[1]
+            };
+            let (ki, far) = (k as isize, FAR as isize);
+            for (w, &near) in NEAR.iter().enumerate() {
+                let near = near as isize;
+                ahead[w][k] = safe_lo(
+                    span(ki + near + 1, ki + far).map_or(f64::INFINITY, |(i0, i1)| {
+                        (i0..=i1).map(along).fold(f64::INFINITY, f64::min)
+                    }),
+                );
+                behind[w][k] = safe_hi(
+                    span(ki - far, ki - near - 1).map_or(f64::NEG_INFINITY, |(i0, i1)| {
+                        (i0..=i1).map(along).fold(f64::NEG_INFINITY, f64::max)
+                    }),
+                );
+            }
+        }
+        let ends = |j: usize| {
+            let (a, b) = path.segment(j);
+            [a, b]
+        };
+        // Runs of LEAF segments: a circle about each (centre of its box, radius to the
+        // farthest end point: segments are convex).
+        let circles: Vec<([f64; 2], f64)> = (0..n.div_ceil(LEAF))
+            .map(|l| {
+                let pts: Vec<[f64; 2]> = (l * LEAF..(l * LEAF + LEAF).min(n))
+                    .flat_map(ends)
+                    .collect();
+                let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+                for v in &pts {
+                    for i in 0..2 {
+                        lo[i] = lo[i].min(v[i]);
+                        hi[i] = hi[i].max(v[i]);
+                    }
+                }
+                let c = [0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1])];
+                let r = pts
+                    .iter()
+                    .map(|v| ((v[0] - c[0]).powi(2) + (v[1] - c[1]).powi(2)).sqrt())
+                    .fold(0.0, f64::max);
+                (c, safe_hi(r))
+            })
+            .collect();
+        let nl = circles.len();
+        let clearance = (0..nl)
+            .map(|i| {
+                let (ca, ra) = circles[i];
+                let mut c = f64::INFINITY;
+                for (j, &(cb, rb)) in circles.iter().enumerate() {
+                    let gap = i.abs_diff(j);
+                    let gap = if closed { gap.min(nl - gap) } else { gap };
+                    if gap > FAR_LEAVES {
+                        let d = ((ca[0] - cb[0]).powi(2) + (ca[1] - cb[1]).powi(2)).sqrt();
+                        c = c.min(d - ra - rb);
+                    }
+                }
+                safe_lo(c)
+            })
+            .collect();
+        Some(Local {
+            segs,
+            unit,
+            ahead,
+            behind,
+            clearance,
+        })
+    }
 }
 
 impl PathIndex {
@@ -329,6 +503,7 @@ impl PathIndex {
             }
         }
         group_start.push(groups.len() as u32);
+        let local = Local::new(&path, segs);
         Self {
             path,
             origin: lo,
@@ -338,6 +513,7 @@ impl PathIndex {
             cell_segments,
             group_start,
             groups,
+            local,
         }
     }
 
@@ -361,7 +537,77 @@ impl PathIndex {
     /// sample of a trajectory. A short walk along the path from there gives a tight first
     /// bound, so the grid search skips most cells; the result is still exact.
     pub fn nearest_with_hint(&self, p: [f64; 2], hint_segment: usize) -> Nearest {
+        self.nearest_local(p, hint_segment)
+            .unwrap_or_else(|| self.nearest_from(p, Some(hint_segment)))
+    }
+
+    /// [`PathIndex::nearest_with_hint`] by the grid search alone: the same result; the
+    /// reference for the local search that it usually takes.
+    pub fn nearest_with_hint_grid(&self, p: [f64; 2], hint_segment: usize) -> Nearest {
         self.nearest_from(p, Some(hint_segment))
+    }
+
+    /// The hinted search without the grid: the walk from the hint, then every segment within
+    /// a few indices of the walk's, the others shown farther by the bounds of [`Local`].
+    /// `None` where those bounds do not hold, or where two segments tie for nearest (the
+    /// grid's visiting order then decides).
+    ///
+    /// The result is the grid search's: both start from the same walk, keep it unless a
+    /// segment is strictly nearer and compute a segment's distance the same way, and every
+    /// segment that could be nearer than the walk's is checked here.
+    fn nearest_local(&self, p: [f64; 2], hint: usize) -> Option<Nearest> {
+        let local = self.local.as_ref()?;
+        let (walk_d2, walk) = self.walk(p, hint);
+        let k = walk.segment;
+        // No segment beyond `reach` can be nearer than the walk's (rounding included).
+        let reach = reach_of(walk_d2);
+        // (A NaN reach fails the line bounds below.)
+        if local.clearance[k / LEAF] <= 2.0 * reach {
+            return None;
+        }
+        let (a, u) = (local.segs[k].a, local.unit[k]);
+        let along = (p[0] - a[0]) * u[0] + (p[1] - a[1]) * u[1];
+        let w = (0..NEAR.len())
+            .find(|&i| local.ahead[i][k] - along > reach && along - local.behind[i][k] > reach)?;
+        let n = local.segs.len();
+        let near = NEAR[w];
+        let (mut best_d2, mut best, mut ties) = (walk_d2, walk, 0usize);
+        let mut visit = |j: usize, g: &Seg| {
+            let (d2, q, t) = g.d2(p);
+            if d2 < best_d2 {
+                (best_d2, ties) = (d2, 0);
+                best = Nearest {
+                    distance: 0.0,
+                    point: q,
+                    segment: j,
+                    t,
+                };
+            } else if d2 == best_d2 && j != best.segment {
+                ties += 1;
+            }
+        };
+        if k >= near && k + near < n {
+            for (g, j) in local.segs[k - near..=k + near].iter().zip(k - near..) {
+                visit(j, g);
+            }
+        } else {
+            // Near an end: a closed path wraps; an open one has nothing past its ends.
+            let closed = self.path.is_closed();
+            for j in (k + n - near)..=(k + n + near) {
+                let j = match (j < n, j >= 2 * n) {
+                    (false, false) => j - n,
+                    _ if !closed => continue,
+                    (true, _) => j,
+                    (_, true) => j - 2 * n,
+                };
+                visit(j, &local.segs[j]);
+            }
+        }
+        if ties > 0 && best_d2 < walk_d2 {
+            return None;
+        }
+        best.distance = best_d2.sqrt();
+        Some(best)
     }
 
     /// Squared distance to segment `i` and the nearest point on it.
@@ -523,11 +769,7 @@ impl PathIndex {
             }
             let before = *best_d2;
             for g in &self.cell_segments[grp.start as usize..grp.end as usize] {
-                let t = (((p[0] - g.a[0]) * g.d[0] + (p[1] - g.a[1]) * g.d[1]) * g.inv_len2)
-                    .clamp(0.0, 1.0);
-                let q = [g.a[0] + t * g.d[0], g.a[1] + t * g.d[1]];
-                let (ex, ey) = (p[0] - q[0], p[1] - q[1]);
-                let d2 = ex * ex + ey * ey;
+                let (d2, q, t) = g.d2(p);
                 if d2 < *best_d2 {
                     *best_d2 = d2;
                     *best = Nearest {
