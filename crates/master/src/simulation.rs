@@ -5,7 +5,7 @@ use crate::plan::{name_index, resolve, Algo, Inputs, Plan, Reads};
 use crate::recording::Recording;
 use crate::summary::{IterationStats, RunSummary};
 use crate::system::{InputHold, SystemDescription};
-use crate::unit::{Causality, ScalarKind, Unit};
+use crate::unit::{Causality, ExchangeError, ScalarKind, Unit};
 use std::collections::BTreeMap;
 use std::time::{Duration, Instant};
 
@@ -97,7 +97,13 @@ impl Simulation {
     /// The communication point `t0 + n h` (s), computed from n, never accumulated.
     #[inline]
     pub fn time_of(&self, n: u64) -> f64 {
-        self.t0 + n as f64 * self.h
+        // n < 2^63 always (at most 1e8 steps): the one-instruction signed conversion
+        let n = if n <= i64::MAX as u64 {
+            n as i64 as f64
+        } else {
+            n as f64
+        };
+        self.t0 + n * self.h
     }
 
     /// Current simulation time (s).
@@ -200,22 +206,50 @@ impl Simulation {
         self.units[u].set_reals(&vrs, &vals)
     }
 
+    /// Gauss-Seidel's part of a step for unit `u` in one call to the unit: its inputs from
+    /// the current values, its step, its reads into its slice of `now`, checked finite.
+    /// The same calls, in the same order, with the same errors as `apply_inputs` then
+    /// `step_unit`.
+    #[inline]
+    fn exchange(&mut self, u: usize, t: f64, h: f64) -> Result<()> {
+        let inp = &mut self.inputs[u];
+        for (val, &i) in inp.vals.iter_mut().zip(&inp.src) {
+            *val = self.now[i];
+        }
+        let r = &self.reads[u];
+        let now = &mut self.now[r.off..r.off + r.vrs.len()];
+        match self.units[u].exchange(&inp.vrs, &inp.vals, t, h, &r.vrs, now) {
+            Ok(()) => {}
+            Err(ExchangeError::Set(e) | ExchangeError::Get(e)) => return Err(e),
+            Err(ExchangeError::Step(e)) => return Err(self.step_failure(u, t + h, e)),
+        }
+        if !all_finite(now) {
+            return Err(self.non_finite_read(u, t + h));
+        }
+        Ok(())
+    }
+
+    /// Steps unit `u` and reads its values into its slice of `now`, checked finite.
     #[inline]
     fn step_unit(&mut self, u: usize, t: f64, h: f64) -> Result<()> {
+        let unit = &mut self.units[u];
         let r = if self.desc.profile_units {
             let start = Instant::now();
-            let r = self.units[u].do_step(t, h);
+            let r = unit.do_step(t, h);
             self.unit_time[u] += start.elapsed();
             r
         } else {
-            self.units[u].do_step(t, h)
+            unit.do_step(t, h)
         };
         if let Err(e) = r {
             return Err(self.step_failure(u, t + h, e));
         }
-        self.read_unit(u)?;
         let r = &self.reads[u];
-        if !all_finite(&self.now[r.off..r.off + r.vrs.len()]) {
+        let now = &mut self.now[r.off..r.off + r.vrs.len()];
+        if !r.vrs.is_empty() {
+            self.units[u].get_reals(&r.vrs, now)?;
+        }
+        if !all_finite(now) {
             return Err(self.non_finite_read(u, t + h));
         }
         Ok(())
@@ -347,6 +381,11 @@ impl Simulation {
         let t_next = self.time_of(self.step + 1);
         let h = t_next - t;
         match self.algo {
+            Algo::GaussSeidel if !self.desc.profile_units => {
+                for k in 0..self.order.len() {
+                    self.exchange(self.order[k], t, h)?;
+                }
+            }
             Algo::GaussSeidel => {
                 for k in 0..self.order.len() {
                     let u = self.order[k];

@@ -1,6 +1,6 @@
 //! The co-simulation unit: the one interface every algorithm is written against.
 
-use crate::error::Result;
+use crate::error::{MasterError, Result};
 
 /// FMI 2.0 causality of a variable, as the master reads it from a modelDescription
 /// (`causality` attribute) or from an in-process model's table.
@@ -170,6 +170,38 @@ pub trait Unit: Send {
     fn set_real(&mut self, vr: u32, value: f64) -> Result<()> {
         self.set_reals(&[vr], &[value])
     }
+
+    /// One unit's part of a Gauss-Seidel macro step in one call: sets the Real inputs
+    /// `in_vrs` to `in_vals` (skipped when empty), steps from `t` by `h` (s), reads the Real
+    /// variables `out_vrs` into `out` (skipped when empty). The error says which of the
+    /// three calls failed. A unit may override it to save the dispatch of the other two.
+    fn exchange(
+        &mut self,
+        in_vrs: &[u32],
+        in_vals: &[f64],
+        t: f64,
+        h: f64,
+        out_vrs: &[u32],
+        out: &mut [f64],
+    ) -> std::result::Result<(), ExchangeError> {
+        if !in_vrs.is_empty() {
+            self.set_reals(in_vrs, in_vals)
+                .map_err(ExchangeError::Set)?;
+        }
+        self.do_step(t, h).map_err(ExchangeError::Step)?;
+        if !out_vrs.is_empty() {
+            self.get_reals(out_vrs, out).map_err(ExchangeError::Get)?;
+        }
+        Ok(())
+    }
+}
+
+/// Which call of [`Unit::exchange`] failed, with its error.
+#[derive(Debug)]
+pub enum ExchangeError {
+    Set(MasterError),
+    Step(MasterError),
+    Get(MasterError),
 }
 
 impl<U: Unit + ?Sized> Unit for Box<U> {
@@ -229,5 +261,16 @@ impl<U: Unit + ?Sized> Unit for Box<U> {
     }
     fn set_state(&mut self) -> Result<()> {
         (**self).set_state()
+    }
+    fn exchange(
+        &mut self,
+        in_vrs: &[u32],
+        in_vals: &[f64],
+        t: f64,
+        h: f64,
+        out_vrs: &[u32],
+        out: &mut [f64],
+    ) -> std::result::Result<(), ExchangeError> {
+        (**self).exchange(in_vrs, in_vals, t, h, out_vrs, out)
     }
 }

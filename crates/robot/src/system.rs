@@ -627,6 +627,11 @@ impl PulsrSystem {
         let mut samples = 0u32;
         let mut first_at_start = false;
         let mut trig = self.trig_now();
+        // the ledger and the sample clock in locals across the sub-steps (the same sums in
+        // the same order; only the stores to self between them are saved)
+        let mut energy = self.energy;
+        let mut since_control = self.since_control;
+        let sample_due = self.config.control_period * (1.0 - 1e-9);
         for k in 0..n {
             let s = k as f64 / n as f64;
             let hand = hand0.lerp(&hand1, s);
@@ -640,9 +645,9 @@ impl PulsrSystem {
                 [0.0; 2]
             };
             let fb = [fs[0] + push[0], fs[1] + push[1]];
-            if self.since_control >= self.config.control_period * (1.0 - 1e-9) {
+            if since_control >= sample_due {
                 let t = self.time + k as f64 * hs;
-                let dt = if self.since_control.is_infinite() {
+                let dt = if since_control.is_infinite() {
                     self.config.control_period
                 } else if k == 0 && self.regular_samples {
                     self.prev_h
@@ -650,7 +655,7 @@ impl PulsrSystem {
                     (t - self.last_sample_time).max(1e-12)
                 };
                 self.control(t, dt, fb, inp, hs);
-                self.since_control = 0.0;
+                since_control = 0.0;
                 samples += 1;
                 first_at_start |= k == 0;
                 singular_ctrl |= self.controller.as_ref().is_some_and(|c| c.near_singular());
@@ -668,12 +673,14 @@ impl PulsrSystem {
             // energy change of a symplectic Euler step at constant M
             let qd1 = self.plant.state.qd;
             let dq = [0.5 * hs * (qd0[0] + qd1[0]), 0.5 * hs * (qd0[1] + qd1[1])];
-            self.energy.motor_work += tau[0] * dq[0] + tau[1] * dq[1];
-            self.energy.external_work += jtf[0] * dq[0] + jtf[1] * dq[1];
-            self.energy.friction_loss += fr[0] * dq[0] + fr[1] * dq[1];
-            self.energy.end_stop_work += stop * (dq[1] - dq[0]);
-            self.since_control += hs;
+            energy.motor_work += tau[0] * dq[0] + tau[1] * dq[1];
+            energy.external_work += jtf[0] * dq[0] + jtf[1] * dq[1];
+            energy.friction_loss += fr[0] * dq[0] + fr[1] * dq[1];
+            energy.end_stop_work += stop * (dq[1] - dq[0]);
+            since_control += hs;
         }
+        self.energy = energy;
+        self.since_control = since_control;
         self.time += h;
         self.regular_samples = samples == 1 && first_at_start;
         self.prev_h = h;

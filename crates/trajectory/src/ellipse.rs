@@ -145,7 +145,9 @@ impl Ellipse {
     #[inline]
     pub fn theta(&self, phase: f64) -> f64 {
         let u = phase * N_NODES as f64;
-        let k = (u as usize).min(N_NODES - 1);
+        // the signed conversion is one instruction, the unsigned one a sequence; the same
+        // index for every u (NaN and negatives give 0)
+        let k = (u as i64).clamp(0, N_NODES as i64 - 1) as usize;
         let t = u - k as f64;
         let [y0, d0, c0] = self.nodes[k];
         let [y1, d1, c1] = self.nodes[k + 1];
