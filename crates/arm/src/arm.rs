@@ -683,13 +683,16 @@ impl VirtualArm {
         let floor = self.subject.error.cocontraction;
         let n = self.model.len();
         // Planned lengths and rates at the feed-forward posture, lengths now.
-        self.path_soa.lengths(q_ff, &mut self.lam[..n]);
         let (r0, r1) = (&mut self.tick_r0[..n], &mut self.tick_r1[..n]);
-        self.path_soa.moment_arms(q_ff, r0, r1);
-        self.path_soa.lengths(self.q, &mut self.tick_len[..n]);
-        for i in 0..n {
-            self.lam_dot[i] = -(r0[i] * qd_ff[0] + r1[i] * qd_ff[1]);
-        }
+        simd_loops::plan_paths(
+            &self.path_soa,
+            [q_ff, qd_ff, self.q],
+            &mut self.lam[..n],
+            &mut self.lam_dot[..n],
+            r0,
+            r1,
+            &mut self.tick_len[..n],
+        );
         muscle::planned_forces(
             &self.soa,
             &self.model.consts[..n],
@@ -703,13 +706,22 @@ impl VirtualArm {
             &mut self.tick_fa[..n],
             &mut self.tick_fp[..n],
         );
-        for i in 0..n {
-            let (fa, fp) = (self.tick_fa[i], self.tick_fp[i]);
-            self.cols[i] = [r0[i] * fa, r1[i] * fa];
-            tau_pass[0] += r0[i] * fp;
-            tau_pass[1] += r1[i] * fp;
-            self.lb[i] = floor;
-            self.ub[i] = 1.0;
+        // The columns, the bounds and the passive torques (the step's torque scratch holds
+        // each muscle's, summed here in the muscles' order).
+        let (p0, p1) = (&mut self.scratch_tq0[..n], &mut self.scratch_tq1[..n]);
+        simd_loops::columns(
+            (&self.tick_r0[..n], &self.tick_r1[..n]),
+            (&self.tick_fa[..n], &self.tick_fp[..n]),
+            floor,
+            &mut self.cols[..n],
+            &mut self.lb[..n],
+            &mut self.ub[..n],
+            p0,
+            p1,
+        );
+        for (p0, p1) in p0.iter().zip(p1.iter()) {
+            tau_pass[0] += p0;
+            tau_pass[1] += p1;
         }
         let res = self.so.solve(
             &self.cols,
@@ -877,18 +889,25 @@ impl VirtualArm {
         let z = self.subject.impedance;
         let stretch_on =
             self.controller_on && (z.reflex_short_gain > 0.0 || z.reflex_long_gain > 0.0);
-        if stretch_on {
-            self.stretch.at_hinted(
-                self.t - z.reflex_short_delay,
-                &mut self.hints[3],
-                &mut self.scratch_es,
-            );
-            self.stretch.at_hinted(
-                self.t - z.reflex_long_delay,
-                &mut self.hints[4],
-                &mut self.scratch_el,
-            );
-        }
+        // The two delayed stretch signals: as the samples they interpolate between (the
+        // reflex loop below forms them), or, when a read copies a sample (early in a trial),
+        // read into scratch.
+        let stretch_between = if stretch_on {
+            let (ts, tl) = (self.t - z.reflex_short_delay, self.t - z.reflex_long_delay);
+            let bs = self.stretch.between_hinted(ts, &mut self.hints[3]);
+            let bl = self.stretch.between_hinted(tl, &mut self.hints[4]);
+            match (bs, bl) {
+                (Some(bs), Some(bl)) => Some((bs, bl)),
+                _ => {
+                    let st = &self.stretch;
+                    st.at_hinted(ts, &mut self.hints[3], &mut self.scratch_es);
+                    st.at_hinted(tl, &mut self.hints[4], &mut self.scratch_el);
+                    None
+                }
+            }
+        } else {
+            None
+        };
         if h != self.decay_h {
             self.decay_h = h;
             self.decay_u.iter_mut().for_each(|v| *v = -1.0);
@@ -935,7 +954,12 @@ impl VirtualArm {
                 }
             }
         }
-        simd_loops::add_reflex_clamp(stretch_on.then_some(&z), a_cmd, e_s, e_l, exc);
+        match stretch_between {
+            Some((bs, bl)) => simd_loops::add_reflex_lerp_clamp(
+                &z, a_cmd, bs.a, bs.b, bs.s, bl.a, bl.b, bl.s, exc,
+            ),
+            None => simd_loops::add_reflex_clamp(stretch_on.then_some(&z), a_cmd, e_s, e_l, exc),
+        }
         if fes > 0.0 {
             for i in 0..n {
                 for _ in 0..fes_count[i] {

@@ -130,6 +130,26 @@ impl History {
             out[..self.width].iter_mut().for_each(|v| *v = 0.0);
             return;
         }
+        let i = self.find_hinted(t, hint);
+        self.interpolate(i, t, out);
+    }
+
+    /// [`History::at_hinted`]'s lookup without the arithmetic: when that read interpolates
+    /// between two samples, the two (older `a`, newer `b`) and the weight `s`, so that the
+    /// caller forms the signals a + s (b - a) where it needs them; None when it would copy one
+    /// sample or there is none (the caller then reads with [`History::at_hinted`]).
+    #[inline]
+    pub fn between_hinted(&self, t: f64, hint: &mut usize) -> Option<Between<'_>> {
+        if self.len == 0 {
+            return None;
+        }
+        let i = self.find_hinted(t, hint);
+        self.between(i, t)
+    }
+
+    /// The slot [`History::at_hinted`] reads from (`len > 0`).
+    #[inline(always)]
+    fn find_hinted(&self, t: f64, hint: &mut usize) -> usize {
         // One sample pushed since: the answer moved on by one slot, or by none or two where
         // the delayed time lands within rounding of a sample time (1 ms steps and delays in
         // whole ms do).
@@ -146,7 +166,7 @@ impl History {
             self.back(self.newest_not_after(t))
         };
         *hint = i;
-        self.interpolate(i, t, out);
+        i
     }
 
     /// Whether slot `i` holds a sample (one of the `len` newest) that is the newest one not
@@ -172,11 +192,20 @@ impl History {
     #[inline(always)]
     fn interpolate(&self, i: usize, t: f64, out: &mut [f64]) {
         let w = self.width;
+        match self.between(i, t) {
+            Some(b) => lerp(b.a, b.b, b.s, &mut out[..w]),
+            None => out[..w].copy_from_slice(&self.data[i * w..i * w + w]),
+        }
+    }
+
+    /// The samples and weight [`History::interpolate`] uses from slot `i`, None when it copies
+    /// the sample (after t, or the newest).
+    #[inline(always)]
+    fn between(&self, i: usize, t: f64) -> Option<Between<'_>> {
+        let w = self.width;
         let ti = self.times[i];
-        let a = &self.data[i * w..i * w + w];
         if ti > t || i == self.head {
-            out[..w].copy_from_slice(a);
-            return;
+            return None;
         }
         let j = if i + 1 == self.cap { 0 } else { i + 1 };
         let tj = self.times[j];
@@ -185,9 +214,21 @@ impl History {
         } else {
             0.0
         };
-        let b = &self.data[j * w..j * w + w];
-        lerp(a, b, s, &mut out[..w]);
+        Some(Between {
+            a: &self.data[i * w..i * w + w],
+            b: &self.data[j * w..j * w + w],
+            s,
+        })
     }
+}
+
+/// Two consecutive samples (`width` signals each, `a` the older) and the weight `s` in [0, 1]
+/// of the newer: the signals between them are a + s (b - a).
+#[derive(Debug, Clone, Copy)]
+pub struct Between<'a> {
+    pub a: &'a [f64],
+    pub b: &'a [f64],
+    pub s: f64,
 }
 
 dispatch!(

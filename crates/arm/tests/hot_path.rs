@@ -284,6 +284,20 @@ fn delayed_lookup_at_even_spacing_finds_the_bisection_sample() {
                     };
                     assert_eq!(out[c], want, "h {h} k {k} d {d}");
                 }
+                // The split read: the two samples and the weight exactly when the reference
+                // interpolates, forming the same values.
+                let mut hint = hints[c];
+                let interpolates = !(tw[i] > tq || i == tw.len() - 1);
+                match hist.between_hinted(tq, &mut hint) {
+                    Some(b) => {
+                        assert!(interpolates, "h {h} k {k} d {d}");
+                        for (c, o) in out.iter().enumerate() {
+                            let v = b.a[c] + b.s * (b.b[c] - b.a[c]);
+                            assert_eq!(v.to_bits(), o.to_bits(), "h {h} k {k} d {d}");
+                        }
+                    }
+                    None => assert!(!interpolates, "h {h} k {k} d {d}"),
+                }
             }
         }
     }

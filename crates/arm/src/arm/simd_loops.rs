@@ -254,3 +254,120 @@ fn add_reflex_clamp_body(
         None => exc.iter_mut().for_each(|u| *u = u.clamp(0.0, 1.0)),
     }
 }
+
+dispatch!(
+    /// [`add_reflex_clamp`] with the stretch signals read between two history samples each:
+    /// e_short = as + ss (bs - as) and e_long = al + sl (bl - al), as the history's
+    /// interpolation forms them.
+    pub(super) add_reflex_lerp_clamp => add_reflex_lerp_clamp_body(
+        z: &Impedance,
+        a_cmd: &[f64],
+        short_a: &[f64],
+        short_b: &[f64],
+        short_s: f64,
+        long_a: &[f64],
+        long_b: &[f64],
+        long_s: f64,
+        exc: &mut [f64],
+    )
+);
+
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn add_reflex_lerp_clamp_body(
+    z: &Impedance,
+    a_cmd: &[f64],
+    short_a: &[f64],
+    short_b: &[f64],
+    short_s: f64,
+    long_a: &[f64],
+    long_b: &[f64],
+    long_s: f64,
+    exc: &mut [f64],
+) {
+    let n = exc.len();
+    let a_cmd = &a_cmd[..n];
+    let (sa, sb, la, lb) = (&short_a[..n], &short_b[..n], &long_a[..n], &long_b[..n]);
+    for i in 0..n {
+        let e_s = sa[i] + short_s * (sb[i] - sa[i]);
+        let e_l = la[i] + long_s * (lb[i] - la[i]);
+        exc[i] = (exc[i] + reflex_excitation(z, a_cmd[i], e_s, e_l)).clamp(0.0, 1.0);
+    }
+}
+
+dispatch!(
+    /// The plan's paths: musculotendon lengths `lam` (m) and moment arms `r0`, `r1` (m) at the
+    /// feed-forward posture, the lengths' rates `lam_dot` (m/s) for its joint velocities, and
+    /// the lengths `len` (m) at the current posture; `q` = [feed-forward posture (rad), its
+    /// velocities (rad/s), current posture (rad)].
+    pub(super) plan_paths => plan_paths_body(
+        paths: &PathSoa,
+        q: [[f64; 2]; 3],
+        lam: &mut [f64],
+        lam_dot: &mut [f64],
+        r0: &mut [f64],
+        r1: &mut [f64],
+        len: &mut [f64],
+    )
+);
+
+#[inline(always)]
+fn plan_paths_body(
+    paths: &PathSoa,
+    q: [[f64; 2]; 3],
+    lam: &mut [f64],
+    lam_dot: &mut [f64],
+    r0: &mut [f64],
+    r1: &mut [f64],
+    len: &mut [f64],
+) {
+    let n = lam.len();
+    let [q_ff, qd_ff, q_now] = q;
+    paths.lengths(q_ff, lam);
+    paths.moment_arms(q_ff, &mut r0[..n], &mut r1[..n]);
+    paths.lengths(q_now, &mut len[..n]);
+    let (r0, r1, lam_dot) = (&r0[..n], &r1[..n], &mut lam_dot[..n]);
+    for i in 0..n {
+        lam_dot[i] = -(r0[i] * qd_ff[0] + r1[i] * qd_ff[1]);
+    }
+}
+
+dispatch!(
+    /// The static optimisation's columns (N m per unit activation: moment arms `r` times the
+    /// active force per unit activation `f.0`), bounds [`floor`, 1], and each muscle's passive
+    /// torques `p0`, `p1` (N m: moment arms times the passive force `f.1`).
+    pub(super) columns => columns_body(
+        r: (&[f64], &[f64]),
+        f: (&[f64], &[f64]),
+        floor: f64,
+        cols: &mut [[f64; 2]],
+        lb: &mut [f64],
+        ub: &mut [f64],
+        p0: &mut [f64],
+        p1: &mut [f64],
+    )
+);
+
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn columns_body(
+    (r0, r1): (&[f64], &[f64]),
+    (fa, fp): (&[f64], &[f64]),
+    floor: f64,
+    cols: &mut [[f64; 2]],
+    lb: &mut [f64],
+    ub: &mut [f64],
+    p0: &mut [f64],
+    p1: &mut [f64],
+) {
+    let n = cols.len();
+    let (r0, r1, fa, fp) = (&r0[..n], &r1[..n], &fa[..n], &fp[..n]);
+    let (lb, ub, p0, p1) = (&mut lb[..n], &mut ub[..n], &mut p0[..n], &mut p1[..n]);
+    for i in 0..n {
+        cols[i] = [r0[i] * fa[i], r1[i] * fa[i]];
+        p0[i] = r0[i] * fp[i];
+        p1[i] = r1[i] * fp[i];
+        lb[i] = floor;
+        ub[i] = 1.0;
+    }
+}
