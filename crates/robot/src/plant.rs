@@ -61,25 +61,28 @@ impl JointTrig {
     /// equal to [`JointTrig::new`] within a few units in the last place.
     #[inline]
     pub fn advanced(&self, q_new: [f64; 2]) -> Self {
-        let mut out = Self {
-            q: q_new,
-            s: [0.0; 2],
-            c: [0.0; 2],
-        };
-        for i in 0..2 {
-            let d = q_new[i] - self.q[i];
-            if d.abs() > ROTATE_MAX || d.is_nan() {
-                return Self::new(q_new);
-            }
+        let d = [q_new[0] - self.q[0], q_new[1] - self.q[1]];
+        // both increments checked before either is used (a plain loop with an exit in the
+        // middle stays a loop); NaN fails the comparison
+        if !(d[0].abs() <= ROTATE_MAX && d[1].abs() <= ROTATE_MAX) {
+            return Self::new(q_new);
+        }
+        let rotate = |i: usize| {
+            let d = d[i];
             let d2 = d * d;
             let sd = d
                 * (1.0 - d2 * (1.0 / 6.0) * (1.0 - d2 * (1.0 / 20.0) * (1.0 - d2 * (1.0 / 42.0))));
             let cm1 = -0.5 * d2 * (1.0 - d2 * (1.0 / 12.0) * (1.0 - d2 * (1.0 / 30.0)));
             let (s, c) = (self.s[i], self.c[i]);
-            out.s[i] = s + (s * cm1 + c * sd);
-            out.c[i] = c + (c * cm1 - s * sd);
+            (s + (s * cm1 + c * sd), c + (c * cm1 - s * sd))
+        };
+        let (s0, c0) = rotate(0);
+        let (s1, c1) = rotate(1);
+        Self {
+            q: q_new,
+            s: [s0, s1],
+            c: [c0, c1],
         }
-        out
     }
 }
 

@@ -290,6 +290,24 @@ pub struct PulsrSystem {
     /// (a state saved without it).
     #[serde(default)]
     encoder_res: EncoderResolution,
+    #[serde(skip)]
+    substep_cache: SubstepCache,
+}
+
+/// The sub-step split of the last step size ([`PulsrSystem::substeps`]): a pure function of
+/// the step size and the configuration, so it takes no part in comparisons and is not saved.
+#[derive(Debug, Clone, Copy, Default)]
+struct SubstepCache {
+    h: f64,
+    n: usize,
+    nf: f64,
+    hs: f64,
+}
+
+impl PartialEq for SubstepCache {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
 }
 
 /// A cached [`EncoderParams::resolution`]: a pure function of the configuration, so it takes
@@ -372,6 +390,7 @@ impl PulsrSystem {
             energy: EnergyLedger::default(),
             trig: TrigCache::default(),
             encoder_res: EncoderResolution(config.encoder.resolution()),
+            substep_cache: SubstepCache::default(),
             config,
         })
     }
@@ -613,10 +632,7 @@ impl PulsrSystem {
         if !(h.is_finite() && h > 0.0) {
             return Err(format!("pulsr: step size {h} s: expected > 0"));
         }
-        // The tolerance keeps a step of (n+1)h - nh, a hair above h in floating point, at the
-        // same sub-step count as h itself.
-        let n = ceil_f64(h / self.config.max_substep - 1e-9).max(1.0) as usize;
-        let hs = h / n as f64;
+        let (n, nf, hs) = self.substeps(h);
         let strap = self.config.strap;
         let hand0 = self.hand_prev;
         let hand1 = if strap.attached { inp.hand } else { hand0 };
@@ -633,7 +649,9 @@ impl PulsrSystem {
         let mut since_control = self.since_control;
         let sample_due = self.config.control_period * (1.0 - 1e-9);
         for k in 0..n {
-            let s = k as f64 / n as f64;
+            // k as f64 (exact), by the one-instruction signed conversion
+            let kf = k as i64 as f64;
+            let s = kf / nf;
             let hand = hand0.lerp(&hand1, s);
             if k > 0 {
                 trig = trig.advanced(self.plant.state.q);
@@ -646,7 +664,7 @@ impl PulsrSystem {
             };
             let fb = [fs[0] + push[0], fs[1] + push[1]];
             if since_control >= sample_due {
-                let t = self.time + k as f64 * hs;
+                let t = self.time + kf * hs;
                 let dt = if since_control.is_infinite() {
                     self.config.control_period
                 } else if k == 0 && self.regular_samples {
@@ -710,6 +728,23 @@ impl PulsrSystem {
             self.presample(inp.reference);
         }
         Ok(())
+    }
+
+    /// The sub-steps of a step of `h` (s): their number n, n as f64 and their size h / n
+    /// (s); worked out once per step size (the master's steps are all the same).
+    #[inline]
+    fn substeps(&mut self, h: f64) -> (usize, f64, f64) {
+        let c = self.substep_cache;
+        if c.h == h && c.n > 0 {
+            return (c.n, c.nf, c.hs);
+        }
+        // The tolerance keeps a step of (n+1)h - nh, a hair above h in floating point, at
+        // the same sub-step count as h itself.
+        let n = ceil_f64(h / self.config.max_substep - 1e-9).max(1.0) as usize;
+        let nf = n as f64;
+        let hs = h / nf;
+        self.substep_cache = SubstepCache { h, n, nf, hs };
+        (n, nf, hs)
     }
 
     /// One control instant: sample the sensors, run the law, set the drive torques.
