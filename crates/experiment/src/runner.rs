@@ -223,7 +223,23 @@ impl TrialPool {
         jobs: usize,
         controller_fmus: &[&Path],
     ) -> Result<TrialPool, String> {
-        let path = trial::planned_path()?;
+        // The planned path (sampled and indexed) is built beside the FMUs' unpacking.
+        std::thread::scope(|s| {
+            let path = s.spawn(trial::planned_path);
+            let pool = Self::threads_and_loader(models, jobs, controller_fmus);
+            let path = path
+                .join()
+                .map_err(|_| "building the planned path panicked".to_string())??;
+            pool.map(|(pool, base)| TrialPool { pool, base, path })
+        })
+    }
+
+    /// The threads and the loader with the FMUs unpacked and loaded.
+    fn threads_and_loader(
+        models: &Models,
+        jobs: usize,
+        controller_fmus: &[&Path],
+    ) -> Result<(rayon::ThreadPool, Loader), String> {
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(jobs)
             .build()
@@ -245,7 +261,7 @@ impl TrialPool {
                 let _ = inspect_controller(&mut base, p);
             }
         }
-        Ok(TrialPool { pool, base, path })
+        Ok((pool, base))
     }
 
     /// `f` of every item on the pool's threads, each thread with its own clone of the

@@ -108,12 +108,14 @@ pub fn render_rgb(figure: &impl Figure) -> Result<(Vec<u8>, (u32, u32))> {
     Ok((buf, size))
 }
 
-/// Draws `figure` twice, into `STEM.svg` and `STEM.png`; returns the two paths.
-pub fn save_svg_and_png(figure: &impl Figure, stem: &Path) -> Result<[PathBuf; 2]> {
+/// Draws `figure` twice, into `STEM.svg` and `STEM.png` (the two at once, on the rayon
+/// pool); returns the two paths.
+pub fn save_svg_and_png(figure: &(impl Figure + Sync), stem: &Path) -> Result<[PathBuf; 2]> {
     let svg = stem.with_extension("svg");
     let png = stem.with_extension("png");
-    save_figure(figure, &svg)?;
-    save_figure(figure, &png)?;
+    let (a, b) = rayon::join(|| save_figure(figure, &svg), || save_figure(figure, &png));
+    a?;
+    b?;
     Ok([svg, png])
 }
 
