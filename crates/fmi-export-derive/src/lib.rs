@@ -166,8 +166,8 @@ fn expand(input: &DeriveInput) -> syn::Result<Ts> {
     let mut get: [Vec<Ts>; 4] = Default::default();
     let mut set: [Vec<Ts>; 4] = Default::default();
     let mut nested = Vec::new();
-    // `& self.f.is_finite()` for every Real output field
-    let mut finite = Vec::new();
+    // every Real output field, for the one-pass finiteness check after each step
+    let mut finite: Vec<syn::Ident> = Vec::new();
     // pushes of the flat table's `RealField`s (see `fmi_export::vars::RealTable`)
     let mut real_fields = Vec::new();
     let mut prev: Ts = quote!(0u32);
@@ -300,8 +300,7 @@ fn expand(input: &DeriveInput) -> syn::Result<Ts> {
         });
         let k = kind as usize;
         if kind == Kind::Real && caus_text == "an output" {
-            // `&`, not `&&`: one branch-free test of every output after each step
-            finite.push(quote!(& self.#fid.is_finite()));
+            finite.push(fid.clone());
         }
         if kind == Kind::Real {
             // A Real input's set is the finite-value store of `set_body` below.
@@ -439,10 +438,57 @@ fn expand(input: &DeriveInput) -> syn::Result<Ts> {
             }
         })
         .collect();
+    // The block's own Real outputs: when they tile one aligned run of the struct (an
+    // output block of f64 fields, checked at compile time from offset_of!), one vector pass
+    // over that run; otherwise four interleaved sums of the fields. Either way, the value by
+    // value test only when the sum is not finite.
+    let n_out = finite.len();
+    let own = if finite.is_empty() {
+        quote!(::core::option::Option::Some(true))
+    } else {
+        let lanes: Vec<Ts> = finite
+            .iter()
+            .enumerate()
+            .map(|(i, f)| {
+                let l = i % 4;
+                quote!(acc[#l] += self.#f;)
+            })
+            .collect();
+        let scalar = quote! {
+            let mut acc = [-0.0f64; 4];
+            #(#lanes)*
+            ::core::option::Option::Some(
+                ((acc[0] + acc[2]) + (acc[1] + acc[3])).is_finite()
+                    || #fx::vars::each_finite(&[#(self.#finite),*])
+            )
+        };
+        if input.generics.params.is_empty() {
+            quote! {
+                const RUN: ::core::option::Option<usize> = #fx::vars::contiguous_run(
+                    &[#(::core::mem::offset_of!(#ident, #finite)),*],
+                    ::core::mem::align_of::<#ident>(),
+                );
+                if let ::core::option::Option::Some(start) = RUN {
+                    // SAFETY: the #n_out f64 output fields tile the aligned bytes
+                    // [start, start + 8 * #n_out) of Self (contiguous_run), all initialised.
+                    let xs = unsafe {
+                        ::core::slice::from_raw_parts(
+                            (self as *const Self).cast::<u8>().add(start).cast::<f64>(),
+                            #n_out,
+                        )
+                    };
+                    return ::core::option::Option::Some(#fx::vars::all_finite(xs));
+                }
+                #scalar
+            }
+        } else {
+            scalar
+        }
+    };
     methods.push(quote! {
         fn outputs_finite(&self) -> ::core::option::Option<bool> {
             #(#nf)*
-            ::core::option::Option::Some(true #(#finite)*)
+            #own
         }
     });
 

@@ -347,8 +347,7 @@ pub unsafe fn set_debug_logging<M: Model>(
                     _ => return inst.error("fmi2SetDebugLogging: a category is NULL or not UTF-8"),
                 }
             }
-            inst.logging_on = logging_on != 0;
-            inst.categories = bits;
+            inst.set_logging(logging_on != 0, bits);
             fmi2OK
         })
     }
@@ -391,6 +390,7 @@ pub unsafe fn setup_experiment<M: Model>(
             inst.start_time = start_time;
             inst.time = start_time;
             inst.stop_time = stop;
+            inst.step_checks_stale();
             fmi2OK
         })
     }
@@ -410,6 +410,7 @@ pub unsafe fn enter_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Statu
             }
             let t0 = inst.start_time;
             inst.time = t0;
+            inst.step_checks_stale();
             match inst.model.enter_initialization(t0) {
                 Ok(()) => {
                     inst.phase = Phase::InitializationMode;
@@ -427,6 +428,7 @@ pub unsafe fn exit_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status
             if inst.tracing() {
                 inst.log(fmi2OK, CAT_CALLS, "fmi2ExitInitializationMode");
             }
+            inst.step_checks_stale();
             match inst.model.exit_initialization() {
                 Ok(()) => {
                     if let Some(bad) = inst.non_finite_output() {
@@ -478,6 +480,7 @@ pub unsafe fn reset<M: Model>(c: fmi2Component) -> fmi2Status {
                     inst.start_time = 0.0;
                     inst.stop_time = None;
                     inst.strings.clear();
+                    inst.step_checks_stale();
                     fmi2OK
                 }
                 Err(e) => model_failed(
@@ -505,31 +508,39 @@ pub unsafe fn get_real<M: Model>(
             let (Some(vrs), Some(out)) = (slice(vr, nvr), slice_mut(value, nvr)) else {
                 return inst.error("fmi2GetReal: vr[] or value[] is NULL");
             };
-            // Fast path: every reference a Real variable (one table byte each), then the
-            // whole batch in one model call. A model error is explained by the checked loop
-            // below, which reads again (reads change nothing).
-            if vrs.iter().all(|&r| inst.lookup.fast_get_real(r))
+            // Fast path: the whole batch in one model call. A model that refuses every
+            // reference that is not one of its Reals checks them in that call
+            // (GET_REALS_REFUSES_NON_REALS); for any other, one table byte each first. A
+            // failure is explained by the checked loop, which reads again (reads change
+            // nothing).
+            if (M::GET_REALS_REFUSES_NON_REALS || vrs.iter().all(|&r| inst.lookup.fast_get_real(r)))
                 && inst.model.get_reals(vrs, out).is_ok()
             {
                 return fmi2OK;
             }
-            for (&r, o) in vrs.iter().zip(out.iter_mut()) {
-                // Fast path: a Real variable (one table byte); otherwise the full check,
-                // which explains the refusal.
-                let res = if inst.lookup.fast_get_real(r) {
-                    inst.model.get_real(r)
-                } else {
-                    inst.readable("fmi2GetReal", r, Kind::Real)
-                        .and_then(|_| inst.model.get_real(r))
-                };
-                match res {
-                    Ok(v) => *o = v,
-                    Err(e) => return inst.error(&e),
-                }
-            }
-            fmi2OK
+            get_real_checked(inst, vrs, out)
         })
     }
+}
+
+/// `fmi2GetReal` value by value, naming the first reference that cannot be read.
+#[cold]
+#[inline(never)]
+fn get_real_checked<M: Model>(inst: &mut Instance<M>, vrs: &[u32], out: &mut [f64]) -> fmi2Status {
+    for (&r, o) in vrs.iter().zip(out.iter_mut()) {
+        // A Real variable (one table byte), else the full check, which explains the refusal.
+        let res = if inst.lookup.fast_get_real(r) {
+            inst.model.get_real(r)
+        } else {
+            inst.readable("fmi2GetReal", r, Kind::Real)
+                .and_then(|_| inst.model.get_real(r))
+        };
+        match res {
+            Ok(v) => *o = v,
+            Err(e) => return inst.error(&e),
+        }
+    }
+    fmi2OK
 }
 
 pub unsafe fn set_real<M: Model>(
@@ -543,41 +554,55 @@ pub unsafe fn set_real<M: Model>(
             let (Some(vrs), Some(vals)) = (slice(vr, nvr), slice(value, nvr)) else {
                 return inst.error("fmi2SetReal: vr[] or value[] is NULL");
             };
-            // Fast path: every value a finite number for a Real input (settable in every
-            // phase fmi2SetReal is legal in; one table byte each), then one model call.
-            // Otherwise the checked loop, which names the refused value.
-            if vrs
-                .iter()
-                .zip(vals)
-                .all(|(&r, v)| inst.lookup.fast_set_real(r) && v.is_finite())
-            {
-                return match inst.model.set_reals(vrs, vals) {
-                    Ok(()) => fmi2OK,
-                    Err(e) => inst.error(&format!("fmi2SetReal: {e}")),
-                };
+            // Fast path: the model stores finite values of Real inputs (settable in every
+            // phase fmi2SetReal is legal in) and stops at the first other one, which the
+            // checked path takes from there.
+            let k = inst.model.set_inputs(vrs, vals);
+            if k >= vrs.len() {
+                return fmi2OK;
             }
-            for (&r, &v) in vrs.iter().zip(vals) {
-                // Fast path: a Real input, settable in every phase fmi2SetReal is legal in
-                // (one table byte); otherwise the full causality/variability/phase check.
-                if !inst.lookup.fast_set_real(r) {
-                    if let Err(e) = inst.writable("fmi2SetReal", r, Kind::Real) {
-                        return inst.error(&e);
-                    }
-                }
-                if !v.is_finite() {
-                    let name =
-                        &M::variables()[inst.lookup.get(r).map_or(0, |m| m.index) as usize].name;
-                    return inst.error(&format!(
-                        "fmi2SetReal: value {v} for '{name}' (vr {r}) refused: not a finite number; the previous value is kept"
-                    ));
-                }
-                if let Err(e) = inst.model.set_real(r, v) {
-                    return inst.error(&format!("fmi2SetReal: {e}"));
-                }
-            }
-            fmi2OK
+            set_real_checked(inst, &vrs[k..], &vals[k..])
         })
     }
+}
+
+/// `fmi2SetReal` for what [`Model::set_inputs`] left: one model call when every value is
+/// finite for a Real input (one table byte each), else value by value, naming the first
+/// refused one (the values before it are set, that one keeps its previous value).
+#[cold]
+#[inline(never)]
+fn set_real_checked<M: Model>(inst: &mut Instance<M>, vrs: &[u32], vals: &[f64]) -> fmi2Status {
+    if vrs
+        .iter()
+        .zip(vals)
+        .all(|(&r, v)| inst.lookup.fast_set_real(r) && v.is_finite())
+    {
+        return match inst.model.set_reals(vrs, vals) {
+            Ok(()) => fmi2OK,
+            Err(e) => inst.error(&format!("fmi2SetReal: {e}")),
+        };
+    }
+    // a parameter may be set below: what the step checks rest on may change
+    inst.step_checks_stale();
+    for (&r, &v) in vrs.iter().zip(vals) {
+        // A Real input, settable in every phase fmi2SetReal is legal in (one table byte);
+        // otherwise the full causality/variability/phase check.
+        if !inst.lookup.fast_set_real(r) {
+            if let Err(e) = inst.writable("fmi2SetReal", r, Kind::Real) {
+                return inst.error(&e);
+            }
+        }
+        if !v.is_finite() {
+            let name = &M::variables()[inst.lookup.get(r).map_or(0, |m| m.index) as usize].name;
+            return inst.error(&format!(
+                "fmi2SetReal: value {v} for '{name}' (vr {r}) refused: not a finite number; the previous value is kept"
+            ));
+        }
+        if let Err(e) = inst.model.set_real(r, v) {
+            return inst.error(&format!("fmi2SetReal: {e}"));
+        }
+    }
+    fmi2OK
 }
 
 pub unsafe fn get_integer<M: Model>(
@@ -616,6 +641,7 @@ pub unsafe fn set_integer<M: Model>(
             let (Some(vrs), Some(vals)) = (slice(vr, nvr), slice(value, nvr)) else {
                 return inst.error("fmi2SetInteger: vr[] or value[] is NULL");
             };
+            inst.step_checks_stale();
             for (&r, &v) in vrs.iter().zip(vals) {
                 let meta = match inst.writable("fmi2SetInteger", r, Kind::Integer) {
                     Ok(m) => m,
@@ -675,6 +701,7 @@ pub unsafe fn set_boolean<M: Model>(
             let (Some(vrs), Some(vals)) = (slice(vr, nvr), slice(value, nvr)) else {
                 return inst.error("fmi2SetBoolean: vr[] or value[] is NULL");
             };
+            inst.step_checks_stale();
             for (&r, &v) in vrs.iter().zip(vals) {
                 if let Err(e) = inst.writable("fmi2SetBoolean", r, Kind::Boolean) {
                     return inst.error(&e);
@@ -731,6 +758,7 @@ pub unsafe fn set_string<M: Model>(
             let (Some(vrs), Some(vals)) = (slice(vr, nvr), slice(value, nvr)) else {
                 return inst.error("fmi2SetString: vr[] or value[] is NULL");
             };
+            inst.step_checks_stale();
             for (&r, &p) in vrs.iter().zip(vals) {
                 if let Err(e) = inst.writable("fmi2SetString", r, Kind::String) {
                     return inst.error(&e);
@@ -793,6 +821,7 @@ pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate) -> 
             |inst| match StateHandle::<M>::from_ptr(state) {
                 Some(h) => {
                     inst.restore(&h.saved);
+                    inst.step_checks_stale();
                     fmi2OK
                 }
                 None => inst.error("fmi2SetFMUstate: FMUstate is NULL or not a state of this FMU"),
@@ -987,6 +1016,15 @@ pub unsafe fn get_real_output_derivatives<M: Model>(
 /// After the step every Real output is checked to be finite, then [`Model::check_state`]:
 /// a non-finite value is `fmi2Error` (Error state) with a message naming the variable and
 /// the time.
+///
+/// The checks that depend on `h` (h itself, the work limit, the stop time plus its
+/// tolerance) run in full for a step size larger than every one that passed them, which is
+/// remembered, until a change that can alter them ([`Instance::step_checks_stale`]). A step
+/// no larger (a master's `t_{n+1} - t_n` varies in its last bits) checks `h > 0`, the time
+/// and the stop time in a few compares, with the same outcome: the work limit holds for it
+/// (the internal steps do not decrease with h, see [`Model::internal_steps`]), and the stop
+/// time's tolerance is the same (remembered only while h <= |stopTime|, so that
+/// max(|stopTime|, h) = |stopTime|).
 pub unsafe fn do_step<M: Model>(
     c: fmi2Component,
     current: f64,
@@ -995,57 +1033,128 @@ pub unsafe fn do_step<M: Model>(
 ) -> fmi2Status {
     unsafe {
         call::<M>(c, "fmi2DoStep", mask::DO_STEP, |inst| {
-            // `h < INFINITY` rather than is_finite(): the same test once h > 0 (NaN fails
-            // both), in two compares instead of a bit-pattern classification.
-            if !(h > 0.0 && h < f64::INFINITY) {
-                return inst.error(&format!(
-                    "fmi2DoStep: communicationStepSize must be > 0 and finite, got {h}"
-                ));
+            // false for h <= 0, for a NaN h and while no step size passed (NaN step_h)
+            if !(h > 0.0 && h <= inst.step_h) {
+                return do_step_new_size(inst, current, h);
             }
-            let tol = TIME_REL_TOL * inst.time.abs().max(h);
-            if !current.is_finite() || (current - inst.time).abs() > tol {
-                return inst.error(&format!(
-                    "fmi2DoStep: currentCommunicationPoint {current} does not match the FMU's time {} (tolerance {tol:e})",
-                    inst.time
-                ));
-            }
-            if let Some(stop) = inst.stop_time {
-                if current + h > stop + TIME_REL_TOL * stop.abs().max(h) {
-                    return inst.error(&format!(
-                        "fmi2DoStep: step from {current} by {h} ends after the stopTime {stop}"
-                    ));
+            // |current - time| <= tol, false for a NaN or an infinite current (h > 0 and
+            // finite here, time finite or +-inf, so tol is never NaN); equal times need no
+            // tolerance.
+            let d = current - inst.time;
+            if d != 0.0 {
+                let a = inst.time.abs();
+                let tol = TIME_REL_TOL * if a > h { a } else { h };
+                let within = d.abs() <= tol;
+                if !within {
+                    return time_mismatch(inst, current, tol);
                 }
+            }
+            if current + h > inst.stop_limit {
+                return past_stop(inst, current, h);
             }
             if inst.tracing() {
-                inst.log(
-                    fmi2OK,
-                    CAT_CALLS,
-                    &format!("fmi2DoStep: t = {current}, h = {h}"),
-                );
+                trace_step(inst, current, h);
             }
-            if let Some(n) = inst.model.internal_steps(h) {
-                if n.is_nan() || n > inst.max_internal_steps {
-                    return inst.error(&format!(
-                        "fmi2DoStep: a step of h = {h:e} s needs {n:.3e} internal steps, more than the limit of {:e} per step ({MAX_INTERNAL_STEPS_ENV} overrides it); refused, the FMU is unchanged at t = {current} s: use a smaller communication step",
-                        inst.max_internal_steps
-                    ));
-                }
-            }
-            if let Err(e) = inst.model.do_step(current, h) {
-                return model_failed(inst, "fmi2DoStep", &e);
-            }
-            let bad = inst.non_finite_output();
-            if let Some(b) = bad.or_else(|| inst.model.check_state().err()) {
-                let msg = format!(
-                    "{b} after the step from t = {current} s to t = {} s; likely cause: the model went numerically unstable (a parameter outside its physical range, e.g. a stiffness or gain too high for the step, or an input far out of range)",
-                    current + h
-                );
-                return model_failed(inst, "fmi2DoStep", &msg);
-            }
-            inst.time = current + h;
-            fmi2OK
+            step_now(inst, current, h)
         })
     }
+}
+
+/// `fmi2DoStep` with a step size not covered by one checked before: every entry check, in
+/// order, then the step; remembers `h` when they pass (and it is no larger than |stopTime|).
+#[inline(never)]
+fn do_step_new_size<M: Model>(inst: &mut Instance<M>, current: f64, h: f64) -> fmi2Status {
+    // `h < INFINITY` rather than is_finite(): the same test once h > 0 (NaN fails both).
+    if !(h > 0.0 && h < f64::INFINITY) {
+        return inst.error(&format!(
+            "fmi2DoStep: communicationStepSize must be > 0 and finite, got {h}"
+        ));
+    }
+    let tol = TIME_REL_TOL * inst.time.abs().max(h);
+    if !current.is_finite() || (current - inst.time).abs() > tol {
+        return time_mismatch(inst, current, tol);
+    }
+    let stop_limit = match inst.stop_time {
+        Some(stop) => stop + TIME_REL_TOL * stop.abs().max(h),
+        None => f64::INFINITY,
+    };
+    if current + h > stop_limit {
+        return past_stop(inst, current, h);
+    }
+    if inst.tracing() {
+        trace_step(inst, current, h);
+    }
+    if let Some(n) = inst.model.internal_steps(h) {
+        if n.is_nan() || n > inst.max_internal_steps {
+            return inst.error(&format!(
+                "fmi2DoStep: a step of h = {h:e} s needs {n:.3e} internal steps, more than the limit of {:e} per step ({MAX_INTERNAL_STEPS_ENV} overrides it); refused, the FMU is unchanged at t = {current} s: use a smaller communication step",
+                inst.max_internal_steps
+            ));
+        }
+    }
+    if inst.stop_time.is_none_or(|stop| h <= stop.abs()) {
+        // every h' <= h passes the work limit and has this stop limit (see do_step)
+        inst.step_h = h;
+        inst.stop_limit = stop_limit;
+    }
+    step_now(inst, current, h)
+}
+
+#[cold]
+#[inline(never)]
+fn time_mismatch<M: Model>(inst: &Instance<M>, current: f64, tol: f64) -> fmi2Status {
+    inst.error(&format!(
+        "fmi2DoStep: currentCommunicationPoint {current} does not match the FMU's time {} (tolerance {tol:e})",
+        inst.time
+    ))
+}
+
+#[cold]
+#[inline(never)]
+fn past_stop<M: Model>(inst: &Instance<M>, current: f64, h: f64) -> fmi2Status {
+    let stop = inst.stop_time.unwrap_or(f64::INFINITY);
+    inst.error(&format!(
+        "fmi2DoStep: step from {current} by {h} ends after the stopTime {stop}"
+    ))
+}
+
+#[cold]
+#[inline(never)]
+fn trace_step<M: Model>(inst: &Instance<M>, current: f64, h: f64) {
+    inst.log(
+        fmi2OK,
+        CAT_CALLS,
+        &format!("fmi2DoStep: t = {current}, h = {h}"),
+    );
+}
+
+/// The step itself, after the entry checks, and the checks of its results.
+#[inline]
+fn step_now<M: Model>(inst: &mut Instance<M>, current: f64, h: f64) -> fmi2Status {
+    if let Err(e) = inst.model.do_step(current, h) {
+        return model_failed(inst, "fmi2DoStep", &e);
+    }
+    let bad = inst.non_finite_output();
+    if let Some(b) = bad.or_else(|| inst.model.check_state().err()) {
+        return step_result_refused(inst, &b, current, h);
+    }
+    inst.time = current + h;
+    fmi2OK
+}
+
+#[cold]
+#[inline(never)]
+fn step_result_refused<M: Model>(
+    inst: &mut Instance<M>,
+    bad: &str,
+    current: f64,
+    h: f64,
+) -> fmi2Status {
+    let msg = format!(
+        "{bad} after the step from t = {current} s to t = {} s; likely cause: the model went numerically unstable (a parameter outside its physical range, e.g. a stiffness or gain too high for the step, or an input far out of range)",
+        current + h
+    );
+    model_failed(inst, "fmi2DoStep", &msg)
 }
 
 /// `fmi2CancelStep`: steps are synchronous, so no step is ever in progress and the call is

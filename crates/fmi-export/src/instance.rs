@@ -190,9 +190,9 @@ pub(crate) struct Instance<M: Model> {
     pub guid: &'static str,
     logger: fmi2CallbackLogger,
     env: fmi2ComponentEnvironment,
-    pub logging_on: bool,
+    logging_on: bool,
     /// Enabled categories (bit per category) while `logging_on`.
-    pub categories: u32,
+    categories: u32,
     pub phase: Phase,
     pub time: f64,
     pub start_time: f64,
@@ -203,6 +203,16 @@ pub(crate) struct Instance<M: Model> {
     pub real_outputs: Vec<u32>,
     /// Work limit of one `fmi2DoStep` in internal steps (see [`crate::abi::max_internal_steps`]).
     pub max_internal_steps: f64,
+    /// The largest step size that passed the entry checks of `fmi2DoStep` that depend on
+    /// it (finite, within the work limit, no larger than |stopTime|): every step size in
+    /// (0, step_h] passes them too. NaN when none did since the last change that can alter
+    /// them (see [`Instance::step_checks_stale`]).
+    pub step_h: f64,
+    /// For every h in (0, step_h]: the latest end of a step, stopTime plus its tolerance
+    /// TIME_REL_TOL * |stopTime| (+inf without a stopTime), computed as the check does.
+    pub stop_limit: f64,
+    /// Whether `logCalls` messages are delivered ([`Instance::tracing`], kept up to date).
+    trace_calls: bool,
     /// Backing store of the strings handed out by the last `fmi2GetString`.
     pub strings: Vec<CString>,
 }
@@ -242,8 +252,32 @@ impl<M: Model> Instance<M> {
                 .map(|v| v.value_reference)
                 .collect(),
             max_internal_steps: crate::abi::DEFAULT_MAX_INTERNAL_STEPS,
+            step_h: f64::NAN,
+            stop_limit: f64::INFINITY,
+            trace_calls: false,
             strings: Vec::new(),
         }
+        .with_trace_flag()
+    }
+
+    fn with_trace_flag(mut self) -> Self {
+        self.set_logging(self.logging_on, self.categories);
+        self
+    }
+
+    /// Debug logging on or off, with the enabled categories (bit per category).
+    pub fn set_logging(&mut self, on: bool, categories: u32) {
+        self.logging_on = on;
+        self.categories = categories;
+        self.trace_calls = on && categories & (1 << CAT_CALLS) != 0 && self.logger.is_some();
+    }
+
+    /// Forget the step size whose checks passed: the next `fmi2DoStep` checks it (and asks
+    /// the model for its internal steps) again. Called on every change that can alter them:
+    /// any set other than of a Real input, a state restore, a reset, a mode change.
+    #[inline]
+    pub fn step_checks_stale(&mut self) {
+        self.step_h = f64::NAN;
     }
 
     /// Reinterpret a component pointer. `None` for NULL or for a pointer that is not an
@@ -260,11 +294,20 @@ impl<M: Model> Instance<M> {
         (inst.magic == INSTANCE_MAGIC && inst.type_id == TypeId::of::<M>()).then_some(inst)
     }
 
-    /// The first Real output that is not finite, as "'name' (vr N) = value".
+    /// The first Real output that is not finite, as "'name' (vr N) = value": the model's
+    /// one-pass answer ([`Model::outputs_finite`]) first, the reads that name the variable
+    /// only when it does not say "all finite".
+    #[inline]
     pub fn non_finite_output(&self) -> Option<String> {
         if self.model.outputs_finite() == Some(true) {
             return None;
         }
+        self.find_non_finite_output()
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn find_non_finite_output(&self) -> Option<String> {
         self.real_outputs
             .iter()
             .find_map(|&vr| match self.model.get_real(vr) {
@@ -311,7 +354,7 @@ impl<M: Model> Instance<M> {
     /// Whether a `logCalls` message would be delivered (check before formatting one).
     #[inline]
     pub fn tracing(&self) -> bool {
-        self.logging_on && self.categories & (1 << CAT_CALLS) != 0 && self.logger.is_some()
+        self.trace_calls
     }
 
     pub fn log(&self, status: fmi2Status, category: u32, msg: &str) {

@@ -151,6 +151,11 @@ pub trait Model: Clone + Send + Serialize + DeserializeOwned + 'static {
     /// The number of internal steps `do_step(t, h)` would take (for models that sub-step), so
     /// that the layer can refuse a step that would exceed its work limit instead of hanging
     /// (see [`crate::abi::max_internal_steps`]). `None`: the work does not grow with `h`.
+    ///
+    /// Must not decrease as `h` grows, and may depend on `h` and on what parameter sets,
+    /// state restores and resets change, not on the inputs or on what stepping changes: the
+    /// layer asks for a step size larger than every one that passed, and again after any
+    /// set other than of a Real input, a state restore, a reset or a mode change.
     fn internal_steps(&self, _h: f64) -> Option<f64> {
         None
     }
@@ -161,8 +166,10 @@ pub trait Model: Clone + Send + Serialize + DeserializeOwned + 'static {
         Ok(())
     }
     /// Whether every Real output is finite, answered from the model's own fields (a fast
-    /// path of the layer's scan after each step). `None` (the default): the layer reads
-    /// every output through [`Model::get_real`]. Must agree with those reads when `Some`.
+    /// path of the layer's scan after each step). `Some(true)` must mean that every output
+    /// read through [`Model::get_real`] is finite; anything else (`None`, the default, or
+    /// `Some(false)`) makes the layer read every output through [`Model::get_real`] to name
+    /// the first non-finite one.
     fn outputs_finite(&self) -> Option<bool> {
         None
     }
@@ -173,6 +180,12 @@ pub trait Model: Clone + Send + Serialize + DeserializeOwned + 'static {
 
     fn get_real(&self, vr: u32) -> ModelResult<f64>;
     fn set_real(&mut self, vr: u32, value: f64) -> ModelResult<()>;
+    /// True when [`Model::get_reals`] returns `Err` for every value reference that is not a
+    /// Real variable of [`Model::variables`] (unknown, or of another type): `fmi2GetReal`
+    /// then hands the host's references to it unchecked and checks them (naming the bad one)
+    /// only when it fails. False (the default): the layer checks every reference first.
+    /// [`crate::delegate_variables!`] sets it (the derive's blocks answer only their Reals).
+    const GET_REALS_REFUSES_NON_REALS: bool = false;
     /// Reads the Real variables `vrs` into `out` (same length) in order, stopping at the
     /// first error: one call per `fmi2GetReal` (and per batch of an in-process host). The
     /// default calls [`Model::get_real`] for each; [`crate::delegate_variables!`] reads the
@@ -190,6 +203,15 @@ pub trait Model: Clone + Send + Serialize + DeserializeOwned + 'static {
             self.set_real(vr, v)?;
         }
         Ok(())
+    }
+    /// The hot path of `fmi2SetReal`: stores `values` into the Real inputs `vrs` in order, as
+    /// [`Model::set_real`] would, and stops at the first reference that is not a Real input
+    /// (causality input, not constant) or whose value is not finite, leaving it unset.
+    /// Returns how many were set. The layer sets the rest, from that one, through its checked
+    /// path (which explains a refusal). The default sets none, so every value goes through
+    /// the checked path.
+    fn set_inputs(&mut self, _vrs: &[u32], _values: &[f64]) -> usize {
+        0
     }
     fn get_integer(&self, vr: u32) -> ModelResult<i32> {
         Err(format!("no Integer variable with value reference {vr}"))

@@ -127,14 +127,15 @@ impl<B> RealField<B> {
 /// Value references beyond [`RealTable::MAX_VR`], or claimed by two fields, are left out
 /// (they go through the block's methods).
 pub struct RealTable<B> {
-    /// Per value reference: 0 (not a plain `f64` field), else the byte offset + 1 in the low
-    /// 31 bits and [`INPUT_BIT`].
-    slots: Box<[u32]>,
+    /// Per value reference: the byte offset of its `f64` field, or [`NO_FIELD`].
+    reads: Box<[u32]>,
+    /// The same for the Real inputs only (settable by a plain store of a finite value).
+    inputs: Box<[u32]>,
     _block: PhantomData<fn(&B)>,
 }
 
-/// A slot of a Real input (settable by a plain store).
-const INPUT_BIT: u32 = 1 << 31;
+/// A slot of no plain `f64` field.
+const NO_FIELD: u32 = u32::MAX;
 
 impl<B: VariableBlock> RealTable<B> {
     /// Largest value reference held in the dense table.
@@ -146,6 +147,7 @@ impl<B: VariableBlock> RealTable<B> {
         B::real_fields(&mut fields);
         let fits = |f: &RealField<B>| {
             f.vr <= Self::MAX_VR
+                && f.offset != NO_FIELD
                 && (f.offset as usize).saturating_add(std::mem::size_of::<f64>())
                     <= std::mem::size_of::<B>()
         };
@@ -155,19 +157,26 @@ impl<B: VariableBlock> RealTable<B> {
             .map(|f| f.vr as usize + 1)
             .max()
             .unwrap_or(0);
-        let mut slots = vec![0u32; n];
+        let mut reads = vec![NO_FIELD; n];
+        let mut inputs = vec![NO_FIELD; n];
         let mut taken = vec![false; n];
         for f in fields.iter().filter(|f| fits(f)) {
             let k = f.vr as usize;
             if taken[k] {
-                slots[k] = 0; // two fields claim one reference: leave it to the methods
+                // two fields claim one reference: leave it to the methods
+                reads[k] = NO_FIELD;
+                inputs[k] = NO_FIELD;
                 continue;
             }
             taken[k] = true;
-            slots[k] = (f.offset + 1) | if f.input { INPUT_BIT } else { 0 };
+            reads[k] = f.offset;
+            if f.input {
+                inputs[k] = f.offset;
+            }
         }
         RealTable {
-            slots: slots.into(),
+            reads: reads.into(),
+            inputs: inputs.into(),
             _block: PhantomData,
         }
     }
@@ -175,17 +184,16 @@ impl<B: VariableBlock> RealTable<B> {
     /// The `f64` field of `vr` in `block`, or `None` when `vr` is not one.
     #[inline]
     pub fn get(&self, block: &B, vr: u32) -> Option<f64> {
-        let s = *self.slots.get(vr as usize)?;
-        if s == 0 {
+        let off = *self.reads.get(vr as usize)?;
+        if off == NO_FIELD {
             return None;
         }
-        let off = ((s & !INPUT_BIT) - 1) as usize;
         // SAFETY: `off` is the offset of an f64 field of B, inside B (RealField::new's
         // contract, and checked against B's size in `new`).
         Some(unsafe {
             (block as *const B)
                 .cast::<u8>()
-                .add(off)
+                .add(off as usize)
                 .cast::<f64>()
                 .read_unaligned()
         })
@@ -195,20 +203,21 @@ impl<B: VariableBlock> RealTable<B> {
     /// the table and `value` is finite; false (nothing written) otherwise.
     #[inline]
     pub fn set_input(&self, block: &mut B, vr: u32, value: f64) -> bool {
-        let s = match self.slots.get(vr as usize) {
-            Some(&s) if s & INPUT_BIT != 0 => s,
+        let off = match self.inputs.get(vr as usize) {
+            Some(&off) if off != NO_FIELD => off,
             _ => return false,
         };
-        if !value.is_finite() {
+        // `abs <= MAX` is `is_finite` in one compare (false for NaN).
+        let finite = value.abs() <= f64::MAX;
+        if !finite {
             return false;
         }
-        let off = ((s & !INPUT_BIT) - 1) as usize;
         // SAFETY: as in `get`; the field is a Real input, whose set is this store
         // (RealField::new's contract).
         unsafe {
             (block as *mut B)
                 .cast::<u8>()
-                .add(off)
+                .add(off as usize)
                 .cast::<f64>()
                 .write_unaligned(value)
         };
@@ -275,6 +284,83 @@ fn get_reals_slow<B: VariableBlock + 'static>(
 #[inline(never)]
 pub fn put_real_slow<B: VariableBlock>(block: &mut B, vr: u32, value: f64) -> ModelResult<()> {
     Access::put_real(block, vr, value)
+}
+
+/// The sum of `xs` in four interleaved partial sums (two vector registers; no dependency
+/// chain through every value). Finite exactly when every value is finite and the sum does
+/// not overflow: a NaN or an infinity makes every sum that contains it non-finite. (The
+/// sums start at -0.0, the identity of addition, so that the first addition folds away.)
+#[inline]
+pub fn lane_sum(xs: &[f64]) -> f64 {
+    let mut acc = [-0.0f64; 4];
+    let mut chunks = xs.chunks_exact(4);
+    for c in &mut chunks {
+        for j in 0..4 {
+            acc[j] += c[j];
+        }
+    }
+    for (a, &x) in acc.iter_mut().zip(chunks.remainder()) {
+        *a += x;
+    }
+    (acc[0] + acc[2]) + (acc[1] + acc[3])
+}
+
+/// Whether every value of `xs` is finite: one pass of additions ([`lane_sum`]), and a
+/// value-by-value test only when the sum is not finite (a non-finite value, or finite values
+/// whose sum overflows).
+#[inline]
+pub fn all_finite(xs: &[f64]) -> bool {
+    lane_sum(xs).is_finite() || each_finite(xs)
+}
+
+/// Whether every value of `xs` is finite, value by value and out of line: the exact test
+/// behind [`all_finite`] and the derive's output check, for when the one-pass sum is not
+/// finite.
+#[cold]
+#[inline(never)]
+pub fn each_finite(xs: &[f64]) -> bool {
+    xs.iter().all(|x| x.is_finite())
+}
+
+/// The start of the run of bytes that `f64` fields at byte offsets `offsets` tile, in a
+/// struct of alignment `align`: `Some(min offset)` when the offsets are distinct, aligned
+/// for `f64` and exactly cover `[min, min + 8 n)`, so that the fields can be read as one
+/// `[f64]`; `None` otherwise (and for no offsets). For the derive's output check, at compile
+/// time.
+#[doc(hidden)]
+pub const fn contiguous_run(offsets: &[usize], align: usize) -> Option<usize> {
+    const W: usize = std::mem::size_of::<f64>();
+    let n = offsets.len();
+    if n == 0 || align < std::mem::align_of::<f64>() {
+        return None;
+    }
+    let (mut min, mut max, mut i) = (usize::MAX, 0, 0);
+    while i < n {
+        let o = offsets[i];
+        if !o.is_multiple_of(std::mem::align_of::<f64>()) {
+            return None;
+        }
+        if o < min {
+            min = o;
+        }
+        if o > max {
+            max = o;
+        }
+        let mut j = 0;
+        while j < i {
+            if offsets[j] == o {
+                return None;
+            }
+            j += 1;
+        }
+        i += 1;
+    }
+    // n distinct multiples of 8 within a span of 8 (n - 1): exactly the run's slots
+    if max - min == W * (n - 1) {
+        Some(min)
+    } else {
+        None
+    }
 }
 
 /// The variable table of a block at base 0 (what [`crate::Model::variables`] returns).
@@ -370,8 +456,22 @@ macro_rules! delegate_variables {
         fn outputs_finite(&self) -> ::core::option::Option<bool> {
             $crate::VariableBlock::outputs_finite(&self.$field)
         }
+        const GET_REALS_REFUSES_NON_REALS: bool = true;
         fn get_reals(&self, vrs: &[u32], out: &mut [f64]) -> $crate::ModelResult<()> {
             $crate::vars::get_reals(&self.$field, vrs, out)
+        }
+        fn set_inputs(&mut self, vrs: &[u32], values: &[f64]) -> usize {
+            let ::core::option::Option::Some(table) = $crate::vars::real_table_of(&self.$field)
+            else {
+                return 0;
+            };
+            for (k, (&vr, &value)) in vrs.iter().zip(values).enumerate() {
+                if !table.set_input(&mut self.$field, vr, value) {
+                    return k;
+                }
+                ($after)(self);
+            }
+            vrs.len().min(values.len())
         }
         fn set_reals(&mut self, vrs: &[u32], values: &[f64]) -> $crate::ModelResult<()> {
             // Real inputs by a plain store through the flat table, anything else as

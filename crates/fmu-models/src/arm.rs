@@ -5,6 +5,7 @@
 //! the shipped model's muscles (`activation_<name>`, `force_<name>`); a replacement model file
 //! must define the same muscles (in any order).
 
+use fmi_export::vars::{all_finite, each_finite, lane_sum};
 use fmi_export::{
     Causality, InstantiateContext, Model, ModelInfo, ModelResult, VarType, Variability, Variable,
     VariableBlock,
@@ -405,12 +406,7 @@ impl VariableBlock for MuscleOutputs {
         None
     }
     fn outputs_finite(&self) -> Option<bool> {
-        Some(
-            self.activation
-                .iter()
-                .chain(&self.force)
-                .all(|v| v.is_finite()),
-        )
+        Some(all_finite(&self.activation) && all_finite(&self.force))
     }
 }
 
@@ -704,8 +700,34 @@ impl ArmFmu {
         })
     }
 
-    /// Whether every output is finite, read from the arm (see [`ArmFmu::live_output`]).
+    /// Whether every output is finite, read from the arm (see [`ArmFmu::live_output`]): one
+    /// pass of additions, whose sum is finite when every value is (a NaN or an infinity
+    /// makes it non-finite); value by value only when it is not (it may also have
+    /// overflowed).
+    #[inline]
     fn live_outputs_finite(&self) -> bool {
+        let a = &self.arm;
+        // the seven pairs, added lane-wise
+        let add = |p: [f64; 2], q: [f64; 2]| [p[0] + q[0], p[1] + q[1]];
+        let pairs = add(
+            add(add(a.hand(), a.hand_velocity()), add(a.q(), a.qd())),
+            add(add(a.requested_torque(), a.muscle_torque()), a.shortfall()),
+        );
+        let (act, force) = (a.activations(), a.forces());
+        let muscles = match (<&[f64; 16]>::try_from(act), <&[f64; 16]>::try_from(force)) {
+            // the shipped model's 16 muscles, all shown: a fixed-length pass
+            (Ok(act), Ok(force)) if self.order.len() == 16 => lane_sum(act) + lane_sum(force),
+            _ if self.order.len() == act.len() => lane_sum(act) + lane_sum(force),
+            _ => self.order.iter().map(|&j| act[j] + force[j]).sum::<f64>(),
+        };
+        let z = (pairs[0] + pairs[1]) + muscles;
+        z.is_finite() || self.live_outputs_each_finite()
+    }
+
+    /// [`ArmFmu::live_outputs_finite`] value by value.
+    #[cold]
+    #[inline(never)]
+    fn live_outputs_each_finite(&self) -> bool {
         let a = &self.arm;
         let pairs = [
             a.hand(),
@@ -717,21 +739,11 @@ impl ArmFmu {
             a.shortfall(),
         ];
         let (act, force) = (a.activations(), a.forces());
-        // v * 0 is 0 for a finite v and NaN otherwise, so the sum is 0 exactly when every
-        // value is finite (branch-free; no sum of zeros can overflow).
-        let zero = |v: &f64| *v * 0.0;
-        let mut z: f64 = pairs.iter().flatten().map(zero).sum();
-        if self.order.len() == act.len() {
-            // The FMU shows every muscle (the order is a permutation).
-            z += act.iter().chain(force).map(zero).sum::<f64>();
-        } else {
-            z += self
+        each_finite(pairs.as_flattened())
+            && self
                 .order
                 .iter()
-                .map(|&j| act[j] * 0.0 + force[j] * 0.0)
-                .sum::<f64>();
-        }
-        z == 0.0
+                .all(|&j| act[j].is_finite() && force[j].is_finite())
     }
 
     /// Copies the arm's state into the output variables (one forward-kinematics evaluation
@@ -857,6 +869,22 @@ impl Model for ArmFmu {
         }
         Ok(())
     }
+    // get_reals answers the live outputs and, through the block, only its Reals
+    const GET_REALS_REFUSES_NON_REALS: bool = true;
+    fn set_inputs(&mut self, vrs: &[u32], values: &[f64]) -> usize {
+        // As delegate_variables! does it: the finite values of Real inputs by a plain store
+        // through the flat table, the hook after every one.
+        let Some(table) = fmi_export::vars::real_table_of(&self.vars) else {
+            return 0;
+        };
+        for (k, (&vr, &value)) in vrs.iter().zip(values).enumerate() {
+            if !table.set_input(&mut self.vars, vr, value) {
+                return k;
+            }
+            self.after_set();
+        }
+        vrs.len().min(values.len())
+    }
     fn set_reals(&mut self, vrs: &[u32], values: &[f64]) -> ModelResult<()> {
         // As delegate_variables! does it: Real inputs by a plain store through the flat
         // table, anything else as set_real; the hook after every accepted value.
@@ -904,6 +932,56 @@ impl Model for ArmFmu {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The one-pass check of the live outputs agrees with reading every output, for a NaN
+    /// or an infinity in each joint angle, joint velocity and muscle activation (which reach
+    /// the hand outputs and the muscle forces too), and every value read is a value the
+    /// check saw.
+    #[test]
+    fn live_output_check_finds_every_poisoned_value() {
+        let mut f = ArmFmu::instantiate(&InstantiateContext {
+            instance_name: "arm".into(),
+            resources_dir: None,
+        })
+        .unwrap();
+        f.enter_initialization(0.0).unwrap();
+        f.exit_initialization().unwrap();
+        f.do_step(0.0, 1e-3).unwrap();
+        assert!(f.outputs_live);
+        let outputs: Vec<u32> = ArmFmu::variables()
+            .iter()
+            .filter(|v| v.causality == Causality::Output)
+            .map(|v| v.value_reference)
+            .collect();
+        let every_read_finite =
+            |f: &ArmFmu| outputs.iter().all(|&v| f.get_real(v).unwrap().is_finite());
+        assert!(f.live_outputs_finite() && every_read_finite(&f));
+        let (q, qd, act) = (f.arm.q(), f.arm.qd(), f.arm.activations().to_vec());
+        let mut poisoned = 0;
+        for slot in 0..4 + act.len() {
+            for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+                let mut g = f.clone();
+                let (mut q, mut qd, mut act) = (q, qd, act.clone());
+                match slot {
+                    0 | 1 => q[slot] = bad,
+                    2 | 3 => qd[slot - 2] = bad,
+                    k => act[k - 4] = bad,
+                }
+                g.arm.set_posture(q, qd, &act);
+                assert_eq!(
+                    g.live_outputs_finite(),
+                    every_read_finite(&g),
+                    "{bad} in slot {slot}"
+                );
+                poisoned += usize::from(!every_read_finite(&g));
+            }
+        }
+        // every value in a joint slot, and a NaN activation (an infinite one is clamped)
+        assert!(
+            poisoned >= 3 * 4 + act.len(),
+            "{poisoned} poisoned states found"
+        );
+    }
 
     #[test]
     fn lazy_outputs_read_what_publish_copies() {

@@ -420,6 +420,7 @@ impl FmuUnit {
     }
 
     #[cold]
+    #[inline(never)]
     fn failure(&mut self, call: &'static str, status: Fmi2Status) -> MasterError {
         if status == FMI2_FATAL {
             self.fatal = true;
@@ -438,6 +439,17 @@ impl FmuUnit {
                 }
             ),
         )
+    }
+
+    /// Why a hot-path call is refused before reaching the FMU: `a` value references but
+    /// `b` values, or an earlier fmi2Fatal (out of line, so that the calls stay small).
+    #[cold]
+    #[inline(never)]
+    fn refused(&self, call: &'static str, a: usize, b: usize) -> MasterError {
+        match len_check(&self.name, call, a, b).and_then(|()| self.usable(call)) {
+            Err(e) => e,
+            Ok(()) => MasterError::unit(&self.name, call, "refused"),
+        }
     }
 
     fn usable(&self, call: &'static str) -> Result<()> {
@@ -525,8 +537,10 @@ impl Unit for FmuUnit {
     }
     #[inline]
     fn do_step(&mut self, t: f64, h: f64) -> Result<()> {
-        // SAFETY: valid component (a fatal FMU is caught by `usable` on the cold path).
-        self.usable("fmi2DoStep")?;
+        if self.fatal {
+            return Err(self.refused("fmi2DoStep", 0, 0));
+        }
+        // SAFETY: valid component, not after fmi2Fatal.
         let s = unsafe { (self.fmu.api.do_step)(self.component, t, h, FMI2_TRUE) };
         self.check("fmi2DoStep", s)
     }
@@ -538,9 +552,10 @@ impl Unit for FmuUnit {
     }
     #[inline]
     fn get_reals(&mut self, vrs: &[u32], out: &mut [f64]) -> Result<()> {
-        len_check(&self.name, "fmi2GetReal", vrs.len(), out.len())?;
-        self.usable("fmi2GetReal")?;
-        // SAFETY: slices of equal length.
+        if vrs.len() != out.len() || self.fatal {
+            return Err(self.refused("fmi2GetReal", vrs.len(), out.len()));
+        }
+        // SAFETY: slices of equal length, valid component, not after fmi2Fatal.
         let s = unsafe {
             (self.fmu.api.get_real)(self.component, vrs.as_ptr(), vrs.len(), out.as_mut_ptr())
         };
@@ -548,9 +563,10 @@ impl Unit for FmuUnit {
     }
     #[inline]
     fn set_reals(&mut self, vrs: &[u32], values: &[f64]) -> Result<()> {
-        len_check(&self.name, "fmi2SetReal", vrs.len(), values.len())?;
-        self.usable("fmi2SetReal")?;
-        // SAFETY: slices of equal length.
+        if vrs.len() != values.len() || self.fatal {
+            return Err(self.refused("fmi2SetReal", vrs.len(), values.len()));
+        }
+        // SAFETY: slices of equal length, valid component, not after fmi2Fatal.
         let s = unsafe {
             (self.fmu.api.set_real)(self.component, vrs.as_ptr(), vrs.len(), values.as_ptr())
         };
