@@ -1019,12 +1019,12 @@ pub unsafe fn get_real_output_derivatives<M: Model>(
 ///
 /// The checks that depend on `h` (h itself, the work limit, the stop time plus its
 /// tolerance) run in full for a step size larger than every one that passed them, which is
-/// remembered, until a change that can alter them ([`Instance::step_checks_stale`]). A step
-/// no larger (a master's `t_{n+1} - t_n` varies in its last bits) checks `h > 0`, the time
-/// and the stop time in a few compares, with the same outcome: the work limit holds for it
-/// (the internal steps do not decrease with h, see [`Model::internal_steps`]), and the stop
-/// time's tolerance is the same (remembered only while h <= |stopTime|, so that
-/// max(|stopTime|, h) = |stopTime|).
+/// remembered until a change that can alter them (any set other than of a Real input, a
+/// state restore, a reset, a mode change). A step no larger (a master's `t_{n+1} - t_n`
+/// varies in its last bits) checks `h > 0`, the time and the stop time in a few compares,
+/// with the same outcome: the work limit holds for it (the internal steps do not decrease
+/// with h, see [`Model::internal_steps`]), and the stop time's tolerance is the same
+/// (remembered only while h <= |stopTime|, so that max(|stopTime|, h) = |stopTime|).
 pub unsafe fn do_step<M: Model>(
     c: fmi2Component,
     current: f64,

@@ -292,6 +292,8 @@ impl Model for TrajectoryFmu {
         self.vars.real(vr)
     }
 
+    // through the block's table and methods, which answer only its Reals
+    const GET_REALS_REFUSES_NON_REALS: bool = true;
     fn get_reals(&self, vrs: &[u32], out: &mut [f64]) -> ModelResult<()> {
         fmi_export::vars::get_reals(&self.vars, vrs, out)
     }
