@@ -569,15 +569,15 @@ impl VirtualArm {
     /// (a step writes it from its own loop).
     fn push_histories(&mut self, stretch: bool) {
         let tg = self.target.ahead(self.t - self.target_time);
-        let h = self.sensed.push_slot(self.t);
-        h[H_Q] = self.q[0];
-        h[H_Q + 1] = self.q[1];
-        h[H_Q + 2] = self.qd[0];
-        h[H_Q + 3] = self.qd[1];
-        h[H_T..H_T + 2].copy_from_slice(&tg.pos);
-        h[H_T + 2..H_T + 4].copy_from_slice(&tg.vel);
-        h[H_T + 4..H_T + 6].copy_from_slice(&tg.acc);
-        h[H_F..H_F + 2].copy_from_slice(&self.f_ext);
+        let (q, qd, f) = (self.q, self.qd, self.f_ext);
+        #[rustfmt::skip]
+        let sample: [f64; H_W] = [
+            q[0], q[1], qd[0], qd[1], // H_Q
+            tg.pos[0], tg.pos[1], tg.vel[0], tg.vel[1], tg.acc[0], tg.acc[1], // H_T
+            f[0], f[1], // H_F
+        ];
+        const _: () = assert!(H_Q == 0 && H_T == 4 && H_F == 10 && H_W == 12);
+        self.sensed.push_slot(self.t)[..H_W].copy_from_slice(&sample);
         let n_sp = self.model.groups.spastic.len();
         if n_sp > 0 {
             let r = self.reflex.push_slot(self.t);

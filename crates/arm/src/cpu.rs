@@ -2,26 +2,45 @@
 //! baseline scalar one. They give the same bits; the switch exists so that a test can run a
 //! trial both ways and compare them.
 
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicU8, Ordering};
 
-static SCALAR_ONLY: AtomicBool = AtomicBool::new(false);
+/// Which paths run: 0 not decided yet, 1 the vector ones, 2 the scalar ones (one load per
+/// question instead of the switch plus the feature cache: every step asks about ten times).
+static PATHS: AtomicU8 = AtomicU8::new(0);
+/// Whether [`set_scalar_only`] switched the vector paths off.
+static SCALAR_ONLY: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
 
 /// Run only the scalar code paths from now on (`true`), or the vector ones where the CPU has
 /// them (`false`, the default). Process-wide; the results do not depend on it.
 pub fn set_scalar_only(scalar_only: bool) {
-    SCALAR_ONLY.store(scalar_only, Ordering::Relaxed);
+    SCALAR_ONLY.store(scalar_only, Ordering::SeqCst);
+    PATHS.store(0, Ordering::SeqCst);
 }
 
 /// Whether the AVX2 paths run: the CPU has AVX2 and [`set_scalar_only`] did not switch them off.
 #[inline]
 pub fn vector_paths() -> bool {
-    #[cfg(target_arch = "x86_64")]
-    {
-        !SCALAR_ONLY.load(Ordering::Relaxed) && is_x86_feature_detected!("avx2")
+    match PATHS.load(Ordering::Relaxed) {
+        1 => true,
+        2 => false,
+        _ => decide(),
     }
-    #[cfg(not(target_arch = "x86_64"))]
-    {
-        false
+}
+
+/// [`vector_paths`]'s first answer (and its first after a switch), remembered; decided again
+/// if the switch moved meanwhile (another thread), so that a stale answer does not stay.
+#[cold]
+fn decide() -> bool {
+    loop {
+        let scalar_only = SCALAR_ONLY.load(Ordering::SeqCst);
+        #[cfg(target_arch = "x86_64")]
+        let vector = !scalar_only && is_x86_feature_detected!("avx2");
+        #[cfg(not(target_arch = "x86_64"))]
+        let vector = false;
+        PATHS.store(if vector { 1 } else { 2 }, Ordering::SeqCst);
+        if SCALAR_ONLY.load(Ordering::SeqCst) == scalar_only {
+            return vector;
+        }
     }
 }
 
