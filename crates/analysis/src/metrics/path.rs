@@ -321,20 +321,26 @@ impl Local {
                 let x = vertex(i);
                 (x[0] - a[0]) * u[0] + (x[1] - a[1]) * u[1]
             };
-            let (ki, far) = (k as isize, FAR as isize);
-            for (w, &near) in NEAR.iter().enumerate() {
-                let near = near as isize;
-                ahead[w][k] = safe_lo(
-                    span(ki + near + 1, ki + far).map_or(f64::INFINITY, |(i0, i1)| {
-                        (i0..=i1).map(along).fold(f64::INFINITY, f64::min)
-                    }),
-                );
-                behind[w][k] = safe_hi(
-                    span(ki - far, ki - near - 1).map_or(f64::NEG_INFINITY, |(i0, i1)| {
-                        (i0..=i1).map(along).fold(f64::NEG_INFINITY, f64::max)
-                    }),
-                );
-            }
+            let lowest = |j0: isize, j1: isize| {
+                span(j0, j1).map_or(f64::INFINITY, |(i0, i1)| {
+                    (i0..=i1).map(along).fold(f64::INFINITY, f64::min)
+                })
+            };
+            let highest = |j0: isize, j1: isize| {
+                span(j0, j1).map_or(f64::NEG_INFINITY, |(i0, i1)| {
+                    (i0..=i1).map(along).fold(f64::NEG_INFINITY, f64::max)
+                })
+            };
+            // The larger window's range, then the smaller's as that plus the segments between.
+            let (ki, far, [n0, n1]) = (k as isize, FAR as isize, NEAR.map(|w| w as isize));
+            let (a1, b1) = (
+                lowest(ki + n1 + 1, ki + far),
+                highest(ki - far, ki - n1 - 1),
+            );
+            ahead[1][k] = safe_lo(a1);
+            behind[1][k] = safe_hi(b1);
+            ahead[0][k] = safe_lo(a1.min(lowest(ki + n0 + 1, ki + n1)));
+            behind[0][k] = safe_hi(b1.max(highest(ki - n1, ki - n0 - 1)));
         }
         let ends = |j: usize| {
             let (a, b) = path.segment(j);
@@ -363,21 +369,28 @@ impl Local {
             })
             .collect();
         let nl = circles.len();
-        let clearance = (0..nl)
-            .map(|i| {
-                let (ca, ra) = circles[i];
-                let mut c = f64::INFINITY;
-                for (j, &(cb, rb)) in circles.iter().enumerate() {
-                    let gap = i.abs_diff(j);
-                    let gap = if closed { gap.min(nl - gap) } else { gap };
-                    if gap > FAR_LEAVES {
-                        let d = ((ca[0] - cb[0]).powi(2) + (ca[1] - cb[1]).powi(2)).sqrt();
-                        c = c.min(d - ra - rb);
-                    }
+        // Each pair of runs more than FAR_LEAVES apart (cyclically on a closed path) once;
+        // the square root only where it could lower a bound.
+        let mut clearance = vec![f64::INFINITY; nl];
+        for i in 0..nl {
+            let (ca, ra) = circles[i];
+            let end = if closed {
+                (i + nl).saturating_sub(FAR_LEAVES).min(nl)
+            } else {
+                nl
+            };
+            for j in i + FAR_LEAVES + 1..end {
+                let (cb, rb) = circles[j];
+                let d2 = (ca[0] - cb[0]).powi(2) + (ca[1] - cb[1]).powi(2);
+                let reach = clearance[i].max(clearance[j]) + ra + rb;
+                if d2 < reach * reach {
+                    let c = d2.sqrt() - ra - rb;
+                    clearance[i] = clearance[i].min(c);
+                    clearance[j] = clearance[j].min(c);
                 }
-                safe_lo(c)
-            })
-            .collect();
+            }
+        }
+        let clearance = clearance.into_iter().map(safe_lo).collect();
         Some(Local {
             segs,
             unit,
