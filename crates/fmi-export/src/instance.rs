@@ -172,6 +172,20 @@ impl VarLookup {
     }
 }
 
+/// The model type of an instance, as one word: the address of [`type_id_of`] for `M`, which
+/// is a function of its own per type (each returns its type's `TypeId`, so no two have the
+/// same code to be merged). One compare per call instead of a 128-bit `TypeId`'s; it also
+/// tells apart instances of the same model from another copy of the binary.
+#[inline]
+fn type_tag<M: 'static>() -> usize {
+    type_id_of::<M> as fn() -> TypeId as usize
+}
+
+#[inline(never)]
+fn type_id_of<M: 'static>() -> TypeId {
+    TypeId::of::<M>()
+}
+
 /// Snapshot of everything an FMU state restores (model and lifecycle).
 #[derive(Clone)]
 pub(crate) struct Saved<M> {
@@ -184,7 +198,8 @@ pub(crate) struct Saved<M> {
 
 pub(crate) struct Instance<M: Model> {
     magic: u64,
-    type_id: TypeId,
+    /// [`type_tag`] of the model type (in this binary).
+    type_tag: usize,
     pub name: CString,
     pub ctx: InstantiateContext,
     pub guid: &'static str,
@@ -230,7 +245,7 @@ impl<M: Model> Instance<M> {
     ) -> Self {
         Instance {
             magic: INSTANCE_MAGIC,
-            type_id: TypeId::of::<M>(),
+            type_tag: type_tag::<M>(),
             name,
             ctx,
             guid,
@@ -286,12 +301,13 @@ impl<M: Model> Instance<M> {
     /// # Safety
     /// `c` must be NULL or point to readable memory of at least an `Instance<M>`'s size that
     /// was returned by `instantiate::<M>` and not freed.
+    #[inline]
     pub unsafe fn from_ptr<'a>(c: fmi2Component) -> Option<&'a mut Instance<M>> {
         if c.is_null() || !c.cast::<Instance<M>>().is_aligned() {
             return None;
         }
         let inst = unsafe { &mut *(c as *mut Instance<M>) };
-        (inst.magic == INSTANCE_MAGIC && inst.type_id == TypeId::of::<M>()).then_some(inst)
+        (inst.magic == INSTANCE_MAGIC && inst.type_tag == type_tag::<M>()).then_some(inst)
     }
 
     /// The first Real output that is not finite, as "'name' (vr N) = value": the model's

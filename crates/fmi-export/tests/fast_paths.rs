@@ -433,3 +433,26 @@ fn remembered_step_checks_give_the_checked_outcomes() {
     assert_eq!(g.step(200.0, 100.0), fmi2OK);
     g.free_state(st);
 }
+
+/// The component check: NULL, a misaligned pointer and an instance of another
+/// model type are refused before anything is read through them; the instance itself works.
+#[test]
+fn foreign_misaligned_and_null_components_are_refused() {
+    let f = Fmu::<Lin>::new("own");
+    f.init();
+    let other = Fmu::<Osc>::new("other");
+    other.init();
+    let misaligned = (f.c as usize + 1) as fmi2Component;
+    for c in [std::ptr::null_mut(), misaligned, other.c] {
+        assert_eq!(unsafe { abi::do_step::<Lin>(c, 0.0, 1e-3, 0) }, fmi2Error);
+        let (vr, mut v) = (vr("y0"), 0.0);
+        assert_eq!(
+            unsafe { abi::get_real::<Lin>(c, &vr, 1, &mut v) },
+            fmi2Error
+        );
+        let u = self::vr("u0");
+        assert_eq!(unsafe { abi::set_real::<Lin>(c, &u, 1, &1.0) }, fmi2Error);
+    }
+    assert_eq!(f.step(0.0, 1e-3), fmi2OK);
+    assert_eq!(other.step(0.0, 1e-3), fmi2OK);
+}
