@@ -915,26 +915,19 @@ impl VirtualArm {
             self.hat_stale = true;
         }
         let fes = self.fes;
-        let consts = &self.model.consts[..n];
-        let (u_neural, sp_slot, fes_count) = (
-            &self.u_neural[..n],
-            &self.sp_slot[..n],
-            &self.fes_count[..n],
-        );
-        let (a_cmd, e_s, e_l) = (
-            &self.a_cmd[..n],
-            &self.scratch_es[..n],
-            &self.scratch_el[..n],
-        );
-        let (exc, act) = (&mut self.exc[..n], &mut self.act[..n]);
-        let (decay, decay_u) = (&mut self.decay[..n], &mut self.decay_u[..n]);
+        let consts = &self.model.consts[..];
+        let (u_neural, sp_slot, fes_count) =
+            (&self.u_neural[..], &self.sp_slot[..], &self.fes_count[..]);
+        let (a_cmd, e_s, e_l) = (&self.a_cmd[..], &self.scratch_es[..], &self.scratch_el[..]);
+        let (exc, act) = (&mut self.exc[..], &mut self.act[..]);
+        let (decay, decay_u) = (&mut self.decay[..], &mut self.decay_u[..]);
         let (a_hat, decay_hat, decay_hat_u) = (
-            &mut self.a_hat[..n],
-            &mut self.decay_hat[..n],
-            &mut self.decay_hat_u[..n],
+            &mut self.a_hat[..],
+            &mut self.decay_hat[..],
+            &mut self.decay_hat_u[..],
         );
-        let (x, x_prev) = (&mut self.x[..n], &mut self.x_prev[..n]);
-        let (len, guess) = (&mut self.scratch_l[..n], &mut self.scratch_guess[..n]);
+        let (x, x_prev) = (&mut self.x[..], &mut self.x_prev[..]);
+        let (len, guess) = (&mut self.scratch_l[..], &mut self.scratch_guess[..]);
         // The efference copy follows the descending command alone (its decay factors change
         // only when the command does).
         if self.hat_stale {
@@ -976,13 +969,13 @@ impl VirtualArm {
             &self.soa,
             consts,
             act,
-            &self.fce_scale[..n],
+            &self.fce_scale[..],
             len,
             x,
             guess,
             h,
-            &mut self.x_new[..n],
-            &mut self.force_hill[..n],
+            &mut self.x_new[..],
+            &mut self.force_hill[..],
         );
         // The new lengths become the state and the old ones the previous state (x_prev's old
         // values, the warm start's input, become scratch).
@@ -1001,33 +994,33 @@ impl VirtualArm {
             h,
             dt: self.t + h - self.lam_t,
             impedance: self.controller_on.then_some(self.subject.impedance),
-            x: &self.x[..n],
-            x_prev: &self.x_prev[..n],
-            force_hill: &self.force_hill[..n],
-            len: &self.scratch_l[..n],
-            lam: &self.lam[..n],
-            lam_dot: &self.lam_dot[..n],
+            x: &self.x[..],
+            x_prev: &self.x_prev[..],
+            force_hill: &self.force_hill[..],
+            len: &self.scratch_l[..],
+            lam: &self.lam[..],
+            lam_dot: &self.lam_dot[..],
             w: z.reflex_velocity_weight,
             lceopt: self.soa.lceopt(),
         };
         let out = simd_loops::AfterOut {
-            vfib: &mut self.vfib[..n],
-            force: &mut self.force[..n],
-            tq0: &mut self.scratch_tq0[..n],
-            tq1: &mut self.scratch_tq1[..n],
+            vfib: &mut self.vfib[..],
+            force: &mut self.force[..],
+            tq0: &mut self.scratch_tq0[..],
+            tq1: &mut self.scratch_tq1[..],
             stretch: if stretch_push {
                 self.stretch.push_slot(self.t + h)
             } else {
-                &mut self.scratch_stretch[..n]
+                &mut self.scratch_stretch[..]
             },
-            ldot: &mut self.ldot[..n],
-            r0: &mut self.scratch_r0[..n],
-            r1: &mut self.scratch_r1[..n],
+            ldot: &mut self.ldot[..],
+            r0: &mut self.scratch_r0[..],
+            r1: &mut self.scratch_r1[..],
         };
         simd_loops::after_solve(&after, out);
         // The torque in the muscles' order (a sequential sum, as before vectorising).
         let mut tau_m = [0.0; 2];
-        for (t0, t1) in self.scratch_tq0[..n].iter().zip(&self.scratch_tq1[..n]) {
+        for (t0, t1) in self.scratch_tq0[..].iter().zip(&self.scratch_tq1[..]) {
             tau_m[0] += t0;
             tau_m[1] += t1;
         }
