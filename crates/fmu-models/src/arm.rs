@@ -715,8 +715,17 @@ impl ArmFmu {
         );
         let (act, force) = (a.activations(), a.forces());
         let muscles = match (<&[f64; 16]>::try_from(act), <&[f64; 16]>::try_from(force)) {
-            // the shipped model's 16 muscles, all shown: a fixed-length pass
-            (Ok(act), Ok(force)) if self.order.len() == 16 => lane_sum(act) + lane_sum(force),
+            // the shipped model's 16 muscles, all shown: a fixed-length pass over
+            // activation + force, four lanes
+            (Ok(act), Ok(force)) if self.order.len() == 16 => {
+                let mut acc = [-0.0f64; 4];
+                for (a, f) in act.chunks_exact(4).zip(force.chunks_exact(4)) {
+                    for j in 0..4 {
+                        acc[j] += a[j] + f[j];
+                    }
+                }
+                (acc[0] + acc[2]) + (acc[1] + acc[3])
+            }
             _ if self.order.len() == act.len() => lane_sum(act) + lane_sum(force),
             _ => self.order.iter().map(|&j| act[j] + force[j]).sum::<f64>(),
         };
