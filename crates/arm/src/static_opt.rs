@@ -106,79 +106,23 @@ impl StaticOptimizer {
         let sq_sum = w.k.sq.iter().sum::<f64>();
         let eps = (self.reserve_rel * (sq_sum / n.max(1) as f64)).max(1e-300);
         let tol = 1e-12 * (1.0 + b[0].abs() + b[1].abs());
-        let mut y = if self.y[0].is_finite() && self.y[1].is_finite() {
+        let y = if self.y[0].is_finite() && self.y[1].is_finite() {
             self.y
         } else {
             [0.0; 2]
         };
-        let mut it = 0;
-        let mut converged = false;
-        loop {
-            // Residual G(y) - b and the generalised Hessian on the free set; `a` holds the
-            // clipped activations at y.
-            grad(
-                &w.k.cols(lb, ub),
-                y,
-                a,
-                &mut w.p0,
-                &mut w.p1,
-                &mut w.q00,
-                &mut w.q01,
-                &mut w.q11,
-            );
-            let mut g = [eps * y[0] - b[0], eps * y[1] - b[1]];
-            let mut h = [[eps, 0.0], [0.0, eps]];
-            let (p0, p1) = (&w.p0[..n], &w.p1[..n]);
-            let (q00, q01, q11) = (&w.q00[..n], &w.q01[..n], &w.q11[..n]);
-            for i in 0..n {
-                g[0] += p0[i];
-                g[1] += p1[i];
-                h[0][0] += q00[i];
-                h[0][1] += q01[i];
-                h[1][1] += q11[i];
-            }
-            h[1][0] = h[0][1];
-            if g[0].abs() + g[1].abs() <= tol {
-                converged = true;
-                break;
-            }
-            if it >= self.max_iterations {
-                break;
-            }
-            it += 1;
-            let det = h[0][0] * h[1][1] - h[0][1] * h[1][0];
-            let d = [
-                -(h[1][1] * g[0] - h[0][1] * g[1]) / det,
-                -(h[0][0] * g[1] - h[1][0] * g[0]) / det,
-            ];
-            let slope = g[0] * d[0] + g[1] * d[1];
-            let f0 = w.objective(lb, ub, b, eps, y);
-            let mut t = 1.0;
-            let mut accepted = false;
-            for _ in 0..40 {
-                let yt = [y[0] + t * d[0], y[1] + t * d[1]];
-                if w.objective(lb, ub, b, eps, yt) <= f0 + 1e-4 * t * slope {
-                    y = yt;
-                    accepted = true;
-                    break;
-                }
-                t *= 0.5;
-            }
-            if !accepted {
-                // Fall back to a gradient step of length 1/L, L = sum |A_i|^2 + eps (a Lipschitz
-                // bound of the dual gradient): it always decreases the dual objective.
-                let l: f64 = sq_sum + eps;
-                let yt = [y[0] - g[0] / l, y[1] - g[1] / l];
-                if w.objective(lb, ub, b, eps, yt) >= f0 {
-                    // No decrease possible at double precision: y is optimal to rounding.
-                    converged = true;
-                    break;
-                }
-                y = yt;
-            }
-        }
-        // The loop ends right after a gradient pass at the final y: `a` and the products
-        // c_i a_i are that y's.
+        // `a` and the products c_i a_i are left at the final y: the iteration ends right
+        // after a residual pass there.
+        let mut dual = ArrayDual {
+            w,
+            lb,
+            ub,
+            a,
+            b,
+            eps,
+        };
+        let (y, it, converged) = dual_newton(&mut dual, y, tol, self.max_iterations, sq_sum + eps);
+        let w = dual.w;
         let mut made = [0.0; 2];
         for (p0, p1) in w.p0[..n].iter().zip(&w.p1[..n]) {
             made[0] += p0;
@@ -219,70 +163,20 @@ impl StaticOptimizer {
     ) -> SoResult {
         let eps = self.epsilon(cols);
         let tol = 1e-12 * (1.0 + b[0].abs() + b[1].abs());
-        let mut y = if self.y[0].is_finite() && self.y[1].is_finite() {
+        let y = if self.y[0].is_finite() && self.y[1].is_finite() {
             self.y
         } else {
             [0.0; 2]
         };
-        let mut it = 0;
-        let mut converged = false;
-        loop {
-            // Residual G(y) - b and the generalised Hessian on the free set.
-            let mut g = [eps * y[0] - b[0], eps * y[1] - b[1]];
-            let mut h = [[eps, 0.0], [0.0, eps]];
-            for (i, c) in cols.iter().enumerate() {
-                let z = c[0] * y[0] + c[1] * y[1];
-                let ai = clip(z, lb[i], ub[i]);
-                g[0] += c[0] * ai;
-                g[1] += c[1] * ai;
-                // A muscle exactly at a bound counts as free: a valid element of the generalised
-                // Jacobian, and it keeps the first step from y = 0 (every z = 0 = lb) finite.
-                if z >= lb[i] && z <= ub[i] {
-                    h[0][0] += c[0] * c[0];
-                    h[0][1] += c[0] * c[1];
-                    h[1][1] += c[1] * c[1];
-                }
-            }
-            h[1][0] = h[0][1];
-            if g[0].abs() + g[1].abs() <= tol {
-                converged = true;
-                break;
-            }
-            if it >= self.max_iterations {
-                break;
-            }
-            it += 1;
-            let det = h[0][0] * h[1][1] - h[0][1] * h[1][0];
-            let d = [
-                -(h[1][1] * g[0] - h[0][1] * g[1]) / det,
-                -(h[0][0] * g[1] - h[1][0] * g[0]) / det,
-            ];
-            let slope = g[0] * d[0] + g[1] * d[1];
-            let f0 = Self::objective(cols, lb, ub, b, eps, y);
-            let mut t = 1.0;
-            let mut accepted = false;
-            for _ in 0..40 {
-                let yt = [y[0] + t * d[0], y[1] + t * d[1]];
-                if Self::objective(cols, lb, ub, b, eps, yt) <= f0 + 1e-4 * t * slope {
-                    y = yt;
-                    accepted = true;
-                    break;
-                }
-                t *= 0.5;
-            }
-            if !accepted {
-                // Fall back to a gradient step of length 1/L, L = sum |A_i|^2 + eps (a Lipschitz
-                // bound of the dual gradient): it always decreases the dual objective.
-                let l: f64 = cols.iter().map(|c| c[0] * c[0] + c[1] * c[1]).sum::<f64>() + eps;
-                let yt = [y[0] - g[0] / l, y[1] - g[1] / l];
-                if Self::objective(cols, lb, ub, b, eps, yt) >= f0 {
-                    // No decrease possible at double precision: y is optimal to rounding.
-                    converged = true;
-                    break;
-                }
-                y = yt;
-            }
-        }
+        let lipschitz = cols.iter().map(|c| c[0] * c[0] + c[1] * c[1]).sum::<f64>() + eps;
+        let mut dual = ReferenceDual {
+            cols,
+            lb,
+            ub,
+            b,
+            eps,
+        };
+        let (y, it, converged) = dual_newton(&mut dual, y, tol, self.max_iterations, lipschitz);
         let mut made = [0.0; 2];
         for (i, c) in cols.iter().enumerate() {
             let ai = clip(c[0] * y[0] + c[1] * y[1], lb[i], ub[i]);
@@ -296,6 +190,143 @@ impl StaticOptimizer {
             iterations: it,
             converged,
         }
+    }
+}
+
+/// The dual problem of one solve, as [`dual_newton`] queries it.
+trait Dual {
+    /// The residual G(y) - b and the generalised Hessian on the free set at `y`.
+    fn residual(&mut self, y: [f64; 2]) -> ([f64; 2], [[f64; 2]; 2]);
+    /// The dual objective at `y`.
+    fn objective(&mut self, y: [f64; 2]) -> f64;
+}
+
+/// Semismooth Newton on the dual from `y` with a backtracking (Armijo) line search, falling
+/// back to a gradient step of length 1 / `lipschitz` (L = sum |A_i|^2 + eps, a Lipschitz
+/// bound of the dual gradient, so that step always decreases the objective). Returns the
+/// final y, the Newton iterations and whether the residual met `tol`. The last call on
+/// `dual` is a residual at the returned y.
+fn dual_newton(
+    dual: &mut impl Dual,
+    mut y: [f64; 2],
+    tol: f64,
+    max_iterations: u32,
+    lipschitz: f64,
+) -> ([f64; 2], u32, bool) {
+    let mut it = 0;
+    loop {
+        let (g, h) = dual.residual(y);
+        if g[0].abs() + g[1].abs() <= tol {
+            return (y, it, true);
+        }
+        if it >= max_iterations {
+            return (y, it, false);
+        }
+        it += 1;
+        let det = h[0][0] * h[1][1] - h[0][1] * h[1][0];
+        let d = [
+            -(h[1][1] * g[0] - h[0][1] * g[1]) / det,
+            -(h[0][0] * g[1] - h[1][0] * g[0]) / det,
+        ];
+        let slope = g[0] * d[0] + g[1] * d[1];
+        let f0 = dual.objective(y);
+        let mut t = 1.0;
+        let mut accepted = false;
+        for _ in 0..40 {
+            let yt = [y[0] + t * d[0], y[1] + t * d[1]];
+            if dual.objective(yt) <= f0 + 1e-4 * t * slope {
+                y = yt;
+                accepted = true;
+                break;
+            }
+            t *= 0.5;
+        }
+        if !accepted {
+            let yt = [y[0] - g[0] / lipschitz, y[1] - g[1] / lipschitz];
+            if dual.objective(yt) >= f0 {
+                // No decrease possible at double precision: y is optimal to rounding.
+                return (y, it, true);
+            }
+            y = yt;
+        }
+    }
+}
+
+/// [`StaticOptimizer::solve`]'s dual: vector passes over the column arrays; a residual pass
+/// also leaves the clipped activations in `a` and the products c_i a_i in `w.p0`, `w.p1`.
+struct ArrayDual<'a> {
+    w: &'a mut Work,
+    lb: &'a [f64],
+    ub: &'a [f64],
+    a: &'a mut [f64],
+    b: [f64; 2],
+    eps: f64,
+}
+
+impl Dual for ArrayDual<'_> {
+    fn residual(&mut self, y: [f64; 2]) -> ([f64; 2], [[f64; 2]; 2]) {
+        let (w, n, eps, b) = (&mut *self.w, self.a.len(), self.eps, self.b);
+        grad(
+            &w.k.cols(self.lb, self.ub),
+            y,
+            self.a,
+            &mut w.p0,
+            &mut w.p1,
+            &mut w.q00,
+            &mut w.q01,
+            &mut w.q11,
+        );
+        let mut g = [eps * y[0] - b[0], eps * y[1] - b[1]];
+        let mut h = [[eps, 0.0], [0.0, eps]];
+        let (p0, p1) = (&w.p0[..n], &w.p1[..n]);
+        let (q00, q01, q11) = (&w.q00[..n], &w.q01[..n], &w.q11[..n]);
+        for i in 0..n {
+            g[0] += p0[i];
+            g[1] += p1[i];
+            h[0][0] += q00[i];
+            h[0][1] += q01[i];
+            h[1][1] += q11[i];
+        }
+        h[1][0] = h[0][1];
+        (g, h)
+    }
+    fn objective(&mut self, y: [f64; 2]) -> f64 {
+        self.w.objective(self.lb, self.ub, self.b, self.eps, y)
+    }
+}
+
+/// [`StaticOptimizer::solve_reference`]'s dual: one muscle at a time.
+struct ReferenceDual<'a> {
+    cols: &'a [[f64; 2]],
+    lb: &'a [f64],
+    ub: &'a [f64],
+    b: [f64; 2],
+    eps: f64,
+}
+
+impl Dual for ReferenceDual<'_> {
+    fn residual(&mut self, y: [f64; 2]) -> ([f64; 2], [[f64; 2]; 2]) {
+        let (eps, b, lb, ub) = (self.eps, self.b, self.lb, self.ub);
+        let mut g = [eps * y[0] - b[0], eps * y[1] - b[1]];
+        let mut h = [[eps, 0.0], [0.0, eps]];
+        for (i, c) in self.cols.iter().enumerate() {
+            let z = c[0] * y[0] + c[1] * y[1];
+            let ai = clip(z, lb[i], ub[i]);
+            g[0] += c[0] * ai;
+            g[1] += c[1] * ai;
+            // A muscle exactly at a bound counts as free: a valid element of the generalised
+            // Jacobian, and it keeps the first step from y = 0 (every z = 0 = lb) finite.
+            if z >= lb[i] && z <= ub[i] {
+                h[0][0] += c[0] * c[0];
+                h[0][1] += c[0] * c[1];
+                h[1][1] += c[1] * c[1];
+            }
+        }
+        h[1][0] = h[0][1];
+        (g, h)
+    }
+    fn objective(&mut self, y: [f64; 2]) -> f64 {
+        StaticOptimizer::objective(self.cols, self.lb, self.ub, self.b, self.eps, y)
     }
 }
 

@@ -5,7 +5,7 @@
 //! overhead.
 
 use crate::error::{MasterError, Result};
-use crate::unit::{Causality, ExchangeError, ScalarKind, Unit, Variability, VariableInfo};
+use crate::unit::{Causality, ScalarKind, Unit, Variability, VariableInfo};
 use fmi_export::{InstantiateContext, Model, VarType};
 
 /// Converts a model's variable table to the master's view.
@@ -165,26 +165,6 @@ impl<M: Model> Unit for InProcessUnit<M> {
             self.model
                 .set_real(*vr, *v)
                 .map_err(|e| self.err("set_real", e))?;
-        }
-        Ok(())
-    }
-    /// The three calls without a dispatch between them.
-    fn exchange(
-        &mut self,
-        in_vrs: &[u32],
-        in_vals: &[f64],
-        t: f64,
-        h: f64,
-        out_vrs: &[u32],
-        out: &mut [f64],
-    ) -> std::result::Result<(), ExchangeError> {
-        if !in_vrs.is_empty() {
-            self.set_reals(in_vrs, in_vals)
-                .map_err(ExchangeError::Set)?;
-        }
-        self.do_step(t, h).map_err(ExchangeError::Step)?;
-        if !out_vrs.is_empty() {
-            self.get_reals(out_vrs, out).map_err(ExchangeError::Get)?;
         }
         Ok(())
     }

@@ -174,7 +174,8 @@ pub trait Unit: Send {
     /// One unit's part of a Gauss-Seidel macro step in one call: sets the Real inputs
     /// `in_vrs` to `in_vals` (skipped when empty), steps from `t` by `h` (s), reads the Real
     /// variables `out_vrs` into `out` (skipped when empty). The error says which of the
-    /// three calls failed. A unit may override it to save the dispatch of the other two.
+    /// three calls failed. The provided body is compiled for each unit type, so the three
+    /// calls are direct (no dispatch between them); `Box<dyn Unit>` forwards it as one call.
     fn exchange(
         &mut self,
         in_vrs: &[u32],

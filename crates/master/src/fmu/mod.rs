@@ -8,7 +8,7 @@ mod logger;
 pub use description::ModelDescription;
 
 use crate::error::{MasterError, Result};
-use crate::unit::{ExchangeError, Unit, VariableInfo};
+use crate::unit::{Unit, VariableInfo};
 use ffi::*;
 use std::ffi::{c_char, c_int, c_void, CStr, CString};
 use std::mem::ManuallyDrop;
@@ -571,27 +571,6 @@ impl Unit for FmuUnit {
             (self.fmu.api.set_real)(self.component, vrs.as_ptr(), vrs.len(), values.as_ptr())
         };
         self.check("fmi2SetReal", s)
-    }
-    /// The three calls without a dispatch between them (and with the checks of each).
-    #[inline]
-    fn exchange(
-        &mut self,
-        in_vrs: &[u32],
-        in_vals: &[f64],
-        t: f64,
-        h: f64,
-        out_vrs: &[u32],
-        out: &mut [f64],
-    ) -> std::result::Result<(), ExchangeError> {
-        if !in_vrs.is_empty() {
-            self.set_reals(in_vrs, in_vals)
-                .map_err(ExchangeError::Set)?;
-        }
-        self.do_step(t, h).map_err(ExchangeError::Step)?;
-        if !out_vrs.is_empty() {
-            self.get_reals(out_vrs, out).map_err(ExchangeError::Get)?;
-        }
-        Ok(())
     }
     fn get_integer(&mut self, vr: u32) -> Result<i32> {
         self.usable("fmi2GetInteger")?;
