@@ -3,6 +3,7 @@
 //! through the C ABI; the co-simulation master can also drive them in-process.
 pub mod arm;
 pub mod controller;
+mod fast_io;
 pub mod params;
 pub mod pulsr;
 pub mod trajectory;

@@ -15,11 +15,14 @@
 //! [`PulsrSystem::step`]: the hand inputs are the hand at the end of the step (the arm stepped
 //! first) and `force_hand_*` afterwards is the mean strap force on the hand over the step.
 
+use crate::fast_io::{real_run, RealRun};
 use crate::params::{
     AanParams, AdmittanceParams, EstimatorParams, FesParams, ImpedanceLoadParams, ModelScaleParams,
     PathEllipseParams, PdParams, ReferenceInputs, RobotModelParams, TunnelParams,
 };
-use fmi_export::{InstantiateContext, Model, ModelInfo, ModelResult, Variable, VariableBlock};
+use fmi_export::{
+    Access, InstantiateContext, Model, ModelInfo, ModelResult, Variable, VariableBlock,
+};
 use pulsr_robot::workspace::ELLIPSE_CENTRE;
 use pulsr_robot::{
     ActuatorParams, ControlMode, EncoderParams, ForceOutput, ForceSensorParams, HandState,
@@ -149,9 +152,11 @@ pub struct PulsrParams {
     pub strap_attached: bool,
 }
 
-/// The inputs of pulsr.fmu (value references 200-212).
+/// The inputs of pulsr.fmu (value references 200-212). In declaration order (`repr(C)`), so
+/// that the batched set places a value by its index alone ([`INPUT_RUN`]).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, VariableBlock)]
 #[fmu(causality = "input", variability = "continuous")]
+#[repr(C)]
 pub struct PulsrInputs {
     /// Hand position x (end of the step), table frame
     #[fmu(unit = "m", start = ELLIPSE_CENTRE[0])]
@@ -272,9 +277,11 @@ const ESTIMATE: &[&str] = &[
 /// The outputs of pulsr.fmu: Reals at 300-323, encoder counts at 400-401, flags at 500-504.
 /// Initialization Mode dependencies (`depends`): B placed at rest relative to the hand (or
 /// target), the sensors read there; forces, torques, FES and the motor flags are 0 until
-/// the first step.
+/// the first step. In declaration order (`repr(C)`), so that the batched read finds a Real by its index
+/// alone ([`OUTPUT_RUN`]).
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize, VariableBlock)]
 #[fmu(causality = "output", variability = "continuous", depends = &[])]
+#[repr(C)]
 pub struct PulsrFmuOutputs {
     /// Strap force ON the hand, x: minus the mean force the robot felt over the last step
     #[fmu(unit = "N")]
@@ -381,6 +388,60 @@ pub struct PulsrVars {
     pub out: PulsrFmuOutputs,
 }
 
+/// The Real inputs (value references 200-212), which the master sets before every step.
+const INPUT_RUN: RealRun<PulsrVars, 13> = {
+    use crate::params::ReferenceInputs as R;
+    use PulsrInputs as I;
+    const B: u32 = PulsrVars::INPUTS;
+    real_run!(PulsrVars, B;
+        B + I::HAND_X => inputs.hand_x;
+        B + I::HAND_Y => inputs.hand_y;
+        B + I::HAND_VX => inputs.hand_vx;
+        B + I::HAND_VY => inputs.hand_vy;
+        B + I::REFERENCE + R::TARGET_X => inputs.reference.target_x;
+        B + I::REFERENCE + R::TARGET_Y => inputs.reference.target_y;
+        B + I::REFERENCE + R::TARGET_VX => inputs.reference.target_vx;
+        B + I::REFERENCE + R::TARGET_VY => inputs.reference.target_vy;
+        B + I::REFERENCE + R::TARGET_AX => inputs.reference.target_ax;
+        B + I::REFERENCE + R::TARGET_AY => inputs.reference.target_ay;
+        B + I::TAU1_CMD => inputs.tau1_cmd;
+        B + I::TAU2_CMD => inputs.tau2_cmd;
+        B + I::FES_CMD => inputs.fes_cmd;
+    )
+};
+
+/// The Real outputs (value references 300-323), which the master reads after every step.
+const OUTPUT_RUN: RealRun<PulsrVars, 24> = {
+    use PulsrFmuOutputs as O;
+    const B: u32 = PulsrVars::OUT;
+    real_run!(PulsrVars, B;
+        B + O::FORCE_HAND_X => out.force_hand_x;
+        B + O::FORCE_HAND_Y => out.force_hand_y;
+        B + O::EE_X => out.ee_x;
+        B + O::EE_Y => out.ee_y;
+        B + O::EE_VX => out.ee_vx;
+        B + O::EE_VY => out.ee_vy;
+        B + O::THETA1 => out.theta1;
+        B + O::THETA2 => out.theta2;
+        B + O::OMEGA1 => out.omega1;
+        B + O::OMEGA2 => out.omega2;
+        B + O::ENCODER_THETA1 => out.encoder_theta1;
+        B + O::ENCODER_THETA2 => out.encoder_theta2;
+        B + O::OMEGA1_EST => out.omega1_est;
+        B + O::OMEGA2_EST => out.omega2_est;
+        B + O::FORCE_SENSOR_X => out.force_sensor_x;
+        B + O::FORCE_SENSOR_Y => out.force_sensor_y;
+        B + O::FORCE_SENSOR_Z => out.force_sensor_z;
+        B + O::TAU1_COMMAND => out.tau1_command;
+        B + O::TAU2_COMMAND => out.tau2_command;
+        B + O::TAU1_APPLIED => out.tau1_applied;
+        B + O::TAU2_APPLIED => out.tau2_applied;
+        B + O::TAU1_RMS => out.tau1_rms;
+        B + O::TAU2_RMS => out.tau2_rms;
+        B + O::FES => out.fes;
+    )
+};
+
 /// The pulsr FMU model.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct PulsrFmu {
@@ -482,6 +543,8 @@ impl PulsrFmu {
         self.system = None;
         let cfg = self.config()?;
         let mut sys = PulsrSystem::new(cfg)?;
+        // no output reads the energy ledger
+        sys.set_energy_ledger(false);
         let inp = self.step_inputs();
         sys.initialize(0.0, inp.hand, inp.reference).map_err(|e| {
             let g = &self.vars.params.robot;
@@ -536,6 +599,32 @@ impl PulsrFmu {
     /// The system after initialisation (for in-process use and tests).
     pub fn system(&self) -> Option<&PulsrSystem> {
         self.system.as_ref()
+    }
+}
+
+/// [`Model::get_reals`] from the `k`-th reference on, through the block's table and
+/// methods (out of line: the run serves the master's reads).
+#[inline(never)]
+fn get_reals_from(vars: &PulsrVars, vrs: &[u32], out: &mut [f64], k: usize) -> ModelResult<()> {
+    fmi_export::vars::get_reals(vars, &vrs[k..], &mut out[k..])
+}
+
+impl PulsrFmu {
+    /// [`Model::set_inputs`] from the `k`-th value on, through the block's table, with the
+    /// hook after every value (out of line: the run serves the master's sets).
+    #[inline(never)]
+    fn set_inputs_from(&mut self, vrs: &[u32], values: &[f64], mut k: usize) -> usize {
+        let Some(table) = fmi_export::vars::real_table_of(&self.vars) else {
+            return k;
+        };
+        for (&vr, &value) in vrs.iter().zip(values).skip(k) {
+            if !table.set_input(&mut self.vars, vr, value) {
+                return k;
+            }
+            self.after_set();
+            k += 1;
+        }
+        k
     }
 }
 
@@ -597,7 +686,83 @@ impl Model for PulsrFmu {
         self.publish()
     }
 
-    fmi_export::delegate_variables!(vars, after_set);
+    // The get/set methods of `fmi_export::delegate_variables!(vars, after_set)`, with the
+    // batched read and the batched input set going through the runs above first.
+    fn get_real(&self, vr: u32) -> ModelResult<f64> {
+        self.vars.real(vr)
+    }
+    fn set_real(&mut self, vr: u32, value: f64) -> ModelResult<()> {
+        self.vars.put_real(vr, value)?;
+        self.after_set();
+        Ok(())
+    }
+    fn get_integer(&self, vr: u32) -> ModelResult<i32> {
+        self.vars.integer(vr)
+    }
+    fn set_integer(&mut self, vr: u32, value: i32) -> ModelResult<()> {
+        self.vars.put_integer(vr, value)?;
+        self.after_set();
+        Ok(())
+    }
+    fn get_boolean(&self, vr: u32) -> ModelResult<bool> {
+        self.vars.boolean(vr)
+    }
+    fn set_boolean(&mut self, vr: u32, value: bool) -> ModelResult<()> {
+        self.vars.put_boolean(vr, value)?;
+        self.after_set();
+        Ok(())
+    }
+    fn get_string(&self, vr: u32) -> ModelResult<String> {
+        self.vars.string(vr)
+    }
+    fn set_string(&mut self, vr: u32, value: &str) -> ModelResult<()> {
+        self.vars.put_string(vr, value)?;
+        self.after_set();
+        Ok(())
+    }
+    fn outputs_finite(&self) -> Option<bool> {
+        VariableBlock::outputs_finite(&self.vars)
+    }
+    // the run and the block's table answer only Reals
+    const GET_REALS_REFUSES_NON_REALS: bool = true;
+    fn get_reals(&self, vrs: &[u32], out: &mut [f64]) -> ModelResult<()> {
+        let k = OUTPUT_RUN.get(&self.vars, vrs, out);
+        if k == vrs.len().min(out.len()) {
+            return Ok(());
+        }
+        get_reals_from(&self.vars, vrs, out, k)
+    }
+    fn set_inputs(&mut self, vrs: &[u32], values: &[f64]) -> usize {
+        // Outside Initialization Mode a set of an input has no hook: plain stores.
+        if !self.in_init {
+            let k = INPUT_RUN.set(&mut self.vars, vrs, values);
+            if k == vrs.len().min(values.len()) {
+                return k;
+            }
+            return self.set_inputs_from(vrs, values, k);
+        }
+        self.set_inputs_from(vrs, values, 0)
+    }
+    fn set_reals(&mut self, vrs: &[u32], values: &[f64]) -> ModelResult<()> {
+        // The inputs' run first outside Initialization Mode (no hook there); then Real
+        // inputs by a plain store through the flat table, anything else as set_real does,
+        // with the hook after every accepted value, as set_real runs it.
+        let mut k = 0;
+        if !self.in_init {
+            k = INPUT_RUN.set(&mut self.vars, vrs, values);
+            if k == vrs.len().min(values.len()) {
+                return Ok(());
+            }
+        }
+        let table = fmi_export::vars::real_table_of(&self.vars);
+        for (&vr, &value) in vrs.iter().zip(values).skip(k) {
+            if !table.is_some_and(|t| t.set_input(&mut self.vars, vr, value)) {
+                fmi_export::vars::put_real_slow(&mut self.vars, vr, value)?;
+            }
+            self.after_set();
+        }
+        Ok(())
+    }
 }
 
 #[cfg(test)]

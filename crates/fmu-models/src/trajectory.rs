@@ -5,6 +5,7 @@
 //! phase = start_phase + (t - t_start) / period. Outputs are the target's position, velocity
 //! and acceleration in the table frame, the phase within the lap and the laps completed.
 
+use crate::fast_io::{real_run, RealRun};
 use fmi_export::{
     Access, InstantiateContext, Model, ModelInfo, ModelResult, Variable, VariableBlock,
 };
@@ -85,9 +86,11 @@ const MOTION: &[&str] = &[
 ];
 
 /// Outputs of the trajectory FMU (value references 20-28). Initialization Mode dependencies
-/// (`depends`): the path sampled at the start time.
+/// (`depends`): the path sampled at the start time. In declaration order (`repr(C)`), so
+/// that the batched read finds an output by its index alone ([`OUTPUT_RUN`]).
 #[derive(Debug, Clone, Serialize, Deserialize, VariableBlock)]
 #[fmu(causality = "output", variability = "continuous")]
+#[repr(C)]
 pub struct TrajectoryOutputs {
     /// target position x, table frame
     #[fmu(unit = "m", depends = &["centre_x", "shape", "semi_major", "eccentricity", "radius", "line_length", "orientation", "start_phase", "clockwise"])]
@@ -151,6 +154,31 @@ pub mod vr {
     pub const PHASE: u32 = V::OUT + O::PHASE;
     pub const LAP: u32 = V::OUT + O::LAP;
     pub const TARGET_SPEED: u32 = V::OUT + O::TARGET_SPEED;
+}
+
+/// The outputs (value references 20-28), which the master reads after every step.
+const OUTPUT_RUN: RealRun<TrajectoryVars, 9> = real_run!(TrajectoryVars, vr::TARGET_X;
+    vr::TARGET_X => out.target_x;
+    vr::TARGET_Y => out.target_y;
+    vr::TARGET_VX => out.target_vx;
+    vr::TARGET_VY => out.target_vy;
+    vr::TARGET_AX => out.target_ax;
+    vr::TARGET_AY => out.target_ay;
+    vr::PHASE => out.phase;
+    vr::LAP => out.lap;
+    vr::TARGET_SPEED => out.target_speed;
+);
+
+/// [`Model::get_reals`] from the `k`-th reference on, through the block's table and
+/// methods (out of line: the run serves the master's reads).
+#[inline(never)]
+fn get_reals_from(
+    vars: &TrajectoryVars,
+    vrs: &[u32],
+    out: &mut [f64],
+    k: usize,
+) -> ModelResult<()> {
+    fmi_export::vars::get_reals(vars, &vrs[k..], &mut out[k..])
 }
 
 /// The trajectory model behind the FMU.
@@ -292,10 +320,15 @@ impl Model for TrajectoryFmu {
         self.vars.real(vr)
     }
 
-    // through the block's table and methods, which answer only its Reals
+    // through the outputs' run, then the block's table and methods, which answer only its
+    // Reals
     const GET_REALS_REFUSES_NON_REALS: bool = true;
     fn get_reals(&self, vrs: &[u32], out: &mut [f64]) -> ModelResult<()> {
-        fmi_export::vars::get_reals(&self.vars, vrs, out)
+        let k = OUTPUT_RUN.get(&self.vars, vrs, out);
+        if k == vrs.len().min(out.len()) {
+            return Ok(());
+        }
+        get_reals_from(&self.vars, vrs, out, k)
     }
 
     fn outputs_finite(&self) -> Option<bool> {

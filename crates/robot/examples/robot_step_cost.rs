@@ -2,8 +2,9 @@
 //! hand moving on a circle, as in the benchmark) and prints a fingerprint of the final state:
 //! for instruction counting with callgrind
 //! (`valgrind --tool=callgrind target/release/examples/robot_step_cost 5000`) and for comparing
-//! results before and after a code change.
-//! Usage: robot_step_cost [steps]
+//! results before and after a code change. As in pulsr.fmu, the energy ledger is off unless
+//! `--ledger` is given (then its final value is printed too).
+//! Usage: robot_step_cost [steps] [--ledger]
 use pulsr_robot::workspace::ELLIPSE_CENTRE;
 use pulsr_robot::{HandState, PulsrConfig, PulsrSystem, Reference, StepInputs};
 
@@ -12,6 +13,7 @@ fn main() {
         .nth(1)
         .and_then(|s| s.parse().ok())
         .unwrap_or(5000);
+    let ledger = std::env::args().any(|a| a == "--ledger");
     let mut sys = match PulsrSystem::new(PulsrConfig::default()) {
         Ok(s) => s,
         Err(e) => {
@@ -19,6 +21,7 @@ fn main() {
             std::process::exit(2);
         }
     };
+    sys.set_energy_ledger(ledger);
     let w = std::f64::consts::TAU / 5.0;
     let hand_at = |t: f64| {
         let (s, co) = (w * t).sin_cos();

@@ -181,7 +181,7 @@ impl Plant {
     /// [`advance`](Self::advance) with the end-stop torque `stop` (N m on theta2) given, as
     /// [`end_stop_torque`](Self::end_stop_torque) returns it now (a caller that needs it
     /// too computes it once).
-    #[inline]
+    #[inline(always)]
     pub fn advance_with_stop(
         &mut self,
         k: &Kinematics,

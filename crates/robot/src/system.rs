@@ -280,6 +280,9 @@ pub struct PulsrSystem {
     /// Energy bookkeeping over the whole run (J): work of the motors, of the forces on B,
     /// and dissipated by friction.
     energy: EnergyLedger,
+    /// The ledger is kept (the default; see [`PulsrSystem::set_energy_ledger`]).
+    #[serde(default = "ledger_on")]
+    ledger: bool,
     /// sin/cos of the joint angles at the end of the last step (a cache: used only when the
     /// state is still at those angles). Serialised with the state, because the rotated
     /// sines differ from fresh ones in the last bits: a restored FMU state must continue
@@ -310,6 +313,19 @@ impl PartialEq for SubstepCache {
     }
 }
 
+/// What the sub-steps of one step leave for its end ([`PulsrSystem::run_substeps`]).
+struct SubstepRun {
+    /// sum(F h_s) of the strap force on the robot (N s).
+    impulse: [f64; 2],
+    saturated: [bool; 2],
+    singular_ctrl: bool,
+    /// Control samples taken, and whether the first was at the step's start.
+    samples: u32,
+    first_at_start: bool,
+    /// sin/cos at the last sub-step's start angles.
+    trig: JointTrig,
+}
+
 /// A cached [`EncoderParams::resolution`]: a pure function of the configuration, so it takes
 /// no part in comparisons.
 #[derive(Debug, Clone, Copy, Default, Serialize, Deserialize)]
@@ -330,6 +346,11 @@ struct TrigCache(Option<JointTrig>, u32);
 /// Steps the end-of-step sines are carried by rotation before they are recomputed by the
 /// library (bounds the accumulated rounding to ~1e-14).
 const TRIG_REFRESH: u32 = 64;
+
+/// A state saved before the ledger could be switched off kept it.
+fn ledger_on() -> bool {
+    true
+}
 
 /// Cumulative energy flows (J), computed consistently with the discrete integrator.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
@@ -388,6 +409,7 @@ impl PulsrSystem {
             time: 0.0,
             outputs: PulsrOutputs::default(),
             energy: EnergyLedger::default(),
+            ledger: true,
             trig: TrigCache::default(),
             encoder_res: EncoderResolution(config.encoder.resolution()),
             substep_cache: SubstepCache::default(),
@@ -548,8 +570,21 @@ impl PulsrSystem {
         &self.outputs
     }
 
-    pub fn energy(&self) -> EnergyLedger {
-        self.energy
+    /// The energy ledger since [`initialize`](Self::initialize); `None` when it is not kept
+    /// ([`set_energy_ledger`](Self::set_energy_ledger)).
+    pub fn energy(&self) -> Option<EnergyLedger> {
+        self.ledger.then_some(self.energy)
+    }
+
+    /// Keep the energy ledger (`true`, the default) or not. It is bookkeeping that no output
+    /// reads (about 100 instructions a step), so a host that never asks for it (the FMU)
+    /// switches it off; the motion is the same bit for bit either way. Switching it on
+    /// starts it from zero.
+    pub fn set_energy_ledger(&mut self, on: bool) {
+        if on && !self.ledger {
+            self.energy = EnergyLedger::default();
+        }
+        self.ledger = on;
     }
 
     /// The encoders' angles at the current joint angles. At the start of a step the state is
@@ -634,8 +669,62 @@ impl PulsrSystem {
         }
         let (n, nf, hs) = self.substeps(h);
         let strap = self.config.strap;
+        let hand1 = if strap.attached {
+            inp.hand
+        } else {
+            self.hand_prev
+        };
+        // one copy of the sub-step loop with the ledger, one without (no test per sub-step)
+        let run = if self.ledger {
+            self.run_substeps::<true>(n, nf, hs, hand1, inp)
+        } else {
+            self.run_substeps::<false>(n, nf, hs, hand1, inp)
+        };
+        let impulse = run.impulse;
+        self.time += h;
+        self.regular_samples = run.samples == 1 && run.first_at_start;
+        self.prev_h = h;
+        self.hand_prev = hand1;
+        self.outputs.force_hand = match self.config.force_output {
+            ForceOutput::MeanImpulse => [-impulse[0] / h, -impulse[1] / h],
+            ForceOutput::RecomputedAtEnd => {
+                if strap.attached {
+                    let ee = self.plant.end_effector();
+                    let f = strap.force_on_robot(ee.x, ee.v, hand1.pos, hand1.vel);
+                    [-f[0], -f[1]]
+                } else {
+                    [0.0; 2]
+                }
+            }
+        };
+        self.outputs.tau_cmd = self.command.tau;
+        self.outputs.tau_applied = self.tau_applied;
+        self.outputs.tau_rms = self.actuators.rms();
+        self.outputs.fes = self.command.fes;
+        self.outputs.saturated = run.saturated;
+        self.outputs.over_rating = self.actuators.over_rating;
+        let end_trig = run.trig.advanced(self.plant.state.q);
+        self.refresh_state_outputs_from(run.singular_ctrl, Some(end_trig));
+        if self.config.control == ControlMode::External {
+            self.push_prev = inp.push;
+            self.presample(inp.reference);
+        }
+        Ok(())
+    }
+
+    /// The `n` sub-steps of size `hs` (s) of a step, with the hand moving from `hand_prev`
+    /// to `hand1`; `LEDGER`: the energy ledger is kept.
+    #[inline(always)]
+    fn run_substeps<const LEDGER: bool>(
+        &mut self,
+        n: usize,
+        nf: f64,
+        hs: f64,
+        hand1: HandState,
+        inp: &StepInputs,
+    ) -> SubstepRun {
+        let strap = self.config.strap;
         let hand0 = self.hand_prev;
-        let hand1 = if strap.attached { inp.hand } else { hand0 };
         let mut impulse = [0.0; 2];
         let mut saturated = [false; 2];
         let mut singular_ctrl = false;
@@ -686,48 +775,31 @@ impl PulsrSystem {
             let (jtf, fr) = self.plant.advance_with_stop(&kin, tau, fb, hs, stop);
             impulse[0] += fs[0] * hs;
             impulse[1] += fs[1] * hs;
-            // energy ledger: each generalised force times hs times the mean of the
-            // velocities before and after the sub-step, which is exactly the kinetic
-            // energy change of a symplectic Euler step at constant M
-            let qd1 = self.plant.state.qd;
-            let dq = [0.5 * hs * (qd0[0] + qd1[0]), 0.5 * hs * (qd0[1] + qd1[1])];
-            energy.motor_work += tau[0] * dq[0] + tau[1] * dq[1];
-            energy.external_work += jtf[0] * dq[0] + jtf[1] * dq[1];
-            energy.friction_loss += fr[0] * dq[0] + fr[1] * dq[1];
-            energy.end_stop_work += stop * (dq[1] - dq[0]);
+            if LEDGER {
+                // energy ledger: each generalised force times hs times the mean of the
+                // velocities before and after the sub-step, which is exactly the kinetic
+                // energy change of a symplectic Euler step at constant M
+                let qd1 = self.plant.state.qd;
+                let dq = [0.5 * hs * (qd0[0] + qd1[0]), 0.5 * hs * (qd0[1] + qd1[1])];
+                energy.motor_work += tau[0] * dq[0] + tau[1] * dq[1];
+                energy.external_work += jtf[0] * dq[0] + jtf[1] * dq[1];
+                energy.friction_loss += fr[0] * dq[0] + fr[1] * dq[1];
+                energy.end_stop_work += stop * (dq[1] - dq[0]);
+            }
             since_control += hs;
         }
-        self.energy = energy;
-        self.since_control = since_control;
-        self.time += h;
-        self.regular_samples = samples == 1 && first_at_start;
-        self.prev_h = h;
-        self.hand_prev = hand1;
-        self.outputs.force_hand = match self.config.force_output {
-            ForceOutput::MeanImpulse => [-impulse[0] / h, -impulse[1] / h],
-            ForceOutput::RecomputedAtEnd => {
-                if strap.attached {
-                    let ee = self.plant.end_effector();
-                    let f = strap.force_on_robot(ee.x, ee.v, hand1.pos, hand1.vel);
-                    [-f[0], -f[1]]
-                } else {
-                    [0.0; 2]
-                }
-            }
-        };
-        self.outputs.tau_cmd = self.command.tau;
-        self.outputs.tau_applied = self.tau_applied;
-        self.outputs.tau_rms = self.actuators.rms();
-        self.outputs.fes = self.command.fes;
-        self.outputs.saturated = saturated;
-        self.outputs.over_rating = self.actuators.over_rating;
-        let end_trig = trig.advanced(self.plant.state.q);
-        self.refresh_state_outputs_from(singular_ctrl, Some(end_trig));
-        if self.config.control == ControlMode::External {
-            self.push_prev = push;
-            self.presample(inp.reference);
+        if LEDGER {
+            self.energy = energy;
         }
-        Ok(())
+        self.since_control = since_control;
+        SubstepRun {
+            impulse,
+            saturated,
+            singular_ctrl,
+            samples,
+            first_at_start,
+            trig,
+        }
     }
 
     /// The sub-steps of a step of `h` (s): their number n, n as f64 and their size h / n

@@ -75,7 +75,7 @@ fn motor_work_equals_kinetic_energy_change_plus_friction_loss() {
             };
             sys.step(1e-3, &inp).unwrap();
         }
-        let led = sys.energy();
+        let led = sys.energy().expect("the ledger is kept by default");
         let de = sys.plant().kinetic_energy() - e0;
         let balance = led.motor_work - led.friction_loss + led.end_stop_work - de;
         eprintln!(
@@ -85,4 +85,48 @@ fn motor_work_equals_kinetic_energy_change_plus_friction_loss() {
         assert!(led.friction_loss > 0.01 * led.motor_work.abs());
         assert!(balance.abs() < 5e-4 * led.motor_work.abs(), "{balance}");
     }
+}
+
+/// The ledger is bookkeeping: without it (as in the FMU) the motion, the outputs and the
+/// state are the same bit for bit, under the built-in law with the strap on a moving hand.
+#[test]
+fn switching_the_ledger_off_changes_no_result() {
+    let mut on = PulsrSystem::new(PulsrConfig::default()).unwrap();
+    let mut off = on.clone();
+    off.set_energy_ledger(false);
+    assert!(off.energy().is_none());
+    let w = std::f64::consts::TAU / 5.0;
+    let input = |t: f64| {
+        let (s, c) = (w * t).sin_cos();
+        let pos = [ELLIPSE_CENTRE[0] + 0.04 * c, ELLIPSE_CENTRE[1] + 0.03 * s];
+        let vel = [-0.04 * w * s, 0.03 * w * c];
+        StepInputs {
+            hand: pulsr_robot::HandState { pos, vel },
+            reference: pulsr_robot::Reference {
+                pos,
+                vel,
+                acc: [-w * w * 0.04 * c, -w * w * 0.03 * s],
+            },
+            ..Default::default()
+        }
+    };
+    let i0 = input(0.0);
+    for sys in [&mut on, &mut off] {
+        sys.initialize(0.0, i0.hand, i0.reference).unwrap();
+    }
+    for k in 1..=3000 {
+        let inp = input(k as f64 * 1e-3);
+        on.step(1e-3, &inp).unwrap();
+        off.step(1e-3, &inp).unwrap();
+        assert_eq!(on.outputs(), off.outputs(), "step {k}");
+        let (a, b) = (on.state(), off.state());
+        let bits = |s: JointState| [s.q, s.qd].map(|v| v.map(f64::to_bits));
+        assert_eq!(bits(a), bits(b), "step {k}");
+    }
+    let led = on.energy().unwrap();
+    assert!(led.motor_work != 0.0 && led.friction_loss > 0.0);
+    assert!(off.energy().is_none());
+    // switched on again, it starts from zero
+    off.set_energy_ledger(true);
+    assert_eq!(off.energy(), Some(Default::default()));
 }
