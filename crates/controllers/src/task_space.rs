@@ -275,7 +275,11 @@ pub(crate) fn observe_joints(
             (qn, qdn)
         }
     };
-    let (q, qd) = if q.iter().chain(qd.iter()).all(|v| v.is_finite()) {
+    // one sum for the usual case (finite exactly when every term is, unless finite terms
+    // overflow it: then the value by value test)
+    let finite = ((q[0] + q[1]) + (qd[0] + qd[1])).is_finite()
+        || q.iter().chain(qd.iter()).all(|v| v.is_finite());
+    let (q, qd) = if finite {
         (q, qd)
     } else {
         (inp.theta, inp.omega)

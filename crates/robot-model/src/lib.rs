@@ -249,6 +249,12 @@ pub(crate) fn jacobian_dot_sc(
 /// without SSE4.1, `f64::floor` is a library call.
 #[inline]
 pub fn floor_i64(x: f64) -> i64 {
+    // 2^62: inside, the conversion needs no saturation and i - 1 cannot overflow (the
+    // usual case: an encoder count)
+    if x.abs() < 4_611_686_018_427_387_904.0 {
+        let i = x as i64;
+        return if (i as f64) > x { i - 1 } else { i };
+    }
     let i = x as i64; // toward zero, saturating
     if (i as f64) > x {
         i.saturating_sub(1)
@@ -302,10 +308,16 @@ pub fn solve2(m: &Mat2, b: [f64; 2]) -> Option<[f64; 2]> {
     if det.is_nan() || det.abs() <= 1e-14 * scale * scale {
         return None;
     }
-    Some([
+    Some(solve2_with_det(m, b, det))
+}
+
+/// [`solve2`]'s solution once its singularity test has passed for `det` = its determinant.
+#[inline(always)]
+fn solve2_with_det(m: &Mat2, b: [f64; 2], det: f64) -> [f64; 2] {
+    [
         (m[1][1] * b[0] - m[0][1] * b[1]) / det,
         (m[0][0] * b[1] - m[1][0] * b[0]) / det,
-    ])
+    ]
 }
 
 /// The parallelogram's rigid-body dynamics in lumped form. Every body of the mechanism has
@@ -342,6 +354,35 @@ impl LumpedDynamics {
     pub fn mass_matrix_cs(&self, cphi: f64) -> Mat2 {
         let m12 = self.b * cphi;
         [[self.a11, m12], [m12, self.a22]]
+    }
+
+    /// A bound on |M12| = |b cos(phi)| (kg m^2) up to which [`solve2`] of the mass matrix
+    /// certainly passes its singularity test (|det| above `1e-14 scale^2`): |b| (1 + 1e-9),
+    /// which covers every rounded cosine, when a11 a22 - bound^2 is at least `1e-12` times
+    /// the largest entry squared (100 times the test's threshold, far beyond the rounding
+    /// of the determinant, a few 1e-16 of it); -1 (no M12 passes) otherwise.
+    #[inline]
+    pub fn mass_solve_bound(&self) -> f64 {
+        let bound = self.b.abs() * (1.0 + 1e-9);
+        let scale = self.a11.max(self.a22).max(bound);
+        if scale.is_finite() && self.a11 * self.a22 - bound * bound >= 1e-12 * scale * scale {
+            bound
+        } else {
+            -1.0
+        }
+    }
+
+    /// `M(cos phi)^-1 rhs`: exactly [`solve2`] of [`mass_matrix_cs`](Self::mass_matrix_cs),
+    /// with its singularity test left out where `bound` ([`mass_solve_bound`](Self::mass_solve_bound))
+    /// vouches that it passes (a NaN M12 fails the bound and takes the full test).
+    #[inline(always)]
+    pub fn solve_mass_cs(&self, cphi: f64, rhs: [f64; 2], bound: f64) -> Option<[f64; 2]> {
+        let m = self.mass_matrix_cs(cphi);
+        if m[0][1].abs() <= bound {
+            let det = m[0][0] * m[1][1] - m[0][1] * m[1][0];
+            return Some(solve2_with_det(&m, rhs, det));
+        }
+        solve2(&m, rhs)
     }
 
     /// Mass matrix at q (kg m^2).
@@ -548,6 +589,47 @@ mod tests {
         assert_eq!(solve2(&[[1.0, f64::NAN], [0.0, 1.0]], [1.0, 1.0]), None);
         assert_eq!(solve2(&[[1e-10, 0.0], [0.0, 1e10]], [1.0, 1.0]), None);
         assert!(solve2(&[[1e-3, 0.0], [0.0, 1e3]], [1.0, 1.0]).is_some());
+    }
+
+    /// The mass solve with its test left out gives solve2's bits, across the whole range of
+    /// cos(phi) (and a hair beyond), for the paper's robot and for nearly singular couplings;
+    /// where the bound does not vouch, the full test decides as before.
+    #[test]
+    fn mass_solve_is_solve2_bit_for_bit() {
+        let paper = LumpedDynamics {
+            a11: 0.31,
+            a22: 0.45,
+            b: 0.21,
+            viscous: [0.1; 2],
+            coulomb: [0.2; 2],
+            coulomb_width: 0.05,
+        };
+        let nearly = |b2: f64| LumpedDynamics {
+            b: (b2 * paper.a11 * paper.a22).sqrt(),
+            ..paper
+        };
+        for d in [
+            paper,
+            nearly(0.999),
+            nearly(1.0 - 1e-10),
+            nearly(1.0 - 1e-14),
+            nearly(1.0),
+        ] {
+            let bound = d.mass_solve_bound();
+            for k in 0..=20_000 {
+                let cphi = -1.0 - 1e-13 + (2.0 + 2e-13) * k as f64 / 20_000.0;
+                for rhs in [[1.0, -2.0], [3.5e-3, 7.0], [0.0, -0.0]] {
+                    let full = solve2(&d.mass_matrix_cs(cphi), rhs).map(|x| x.map(f64::to_bits));
+                    let fast = d
+                        .solve_mass_cs(cphi, rhs, bound)
+                        .map(|x| x.map(f64::to_bits));
+                    assert_eq!(fast, full, "b = {}, cphi = {cphi}", d.b);
+                }
+            }
+            assert_eq!(d.solve_mass_cs(f64::NAN, [1.0, 1.0], bound), None);
+        }
+        assert!(paper.mass_solve_bound() > paper.b);
+        assert_eq!(nearly(1.0 - 1e-14).mass_solve_bound(), -1.0);
     }
 
     #[test]

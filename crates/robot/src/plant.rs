@@ -10,7 +10,7 @@
 
 use crate::params::EndStops;
 use pulsr_controllers::RobotModel;
-use pulsr_robot_model::{mat_t_vec, solve2, Kinematics};
+use pulsr_robot_model::{mat_t_vec, Kinematics};
 use serde::{Deserialize, Serialize};
 
 /// Joint state (rad, rad/s).
@@ -144,7 +144,7 @@ impl Plant {
 
     /// [`kinematics`](Self::kinematics) with the joint angles' sin and cos given (`t` must
     /// be at the current angles).
-    #[inline]
+    #[inline(always)]
     pub fn kinematics_trig(&self, t: &JointTrig) -> Kinematics {
         let g = &self.model.geometry;
         let ([s1, s2], [c1, c2]) = (t.s, t.c);
@@ -190,9 +190,25 @@ impl Plant {
         h: f64,
         stop: f64,
     ) -> ([f64; 2], [f64; 2]) {
+        let bound = self.model.dynamics.mass_solve_bound();
+        self.advance_bounded(k, tau, fb, h, stop, bound)
+    }
+
+    /// [`advance_with_stop`](Self::advance_with_stop) with the mass solve's bound
+    /// ([`LumpedDynamics::mass_solve_bound`](pulsr_robot_model::LumpedDynamics::mass_solve_bound))
+    /// of the plant's dynamics given (worked out once for a run of sub-steps).
+    #[inline(always)]
+    pub fn advance_bounded(
+        &mut self,
+        k: &Kinematics,
+        tau: [f64; 2],
+        fb: [f64; 2],
+        h: f64,
+        stop: f64,
+        bound: f64,
+    ) -> ([f64; 2], [f64; 2]) {
         let d = &self.model.dynamics;
         let JointState { q, qd } = self.state;
-        let m = d.mass_matrix_cs(k.cphi);
         let c = d.centrifugal_s(k.sphi, qd);
         let fr = d.friction(qd);
         let jtf = mat_t_vec(&k.jac, fb);
@@ -201,7 +217,7 @@ impl Plant {
             tau[1] + stop + jtf[1] - c[1] - fr[1],
         ];
         // M is positive definite (validated), so the solve cannot fail
-        let qdd = solve2(&m, rhs).unwrap_or([0.0; 2]);
+        let qdd = d.solve_mass_cs(k.cphi, rhs, bound).unwrap_or([0.0; 2]);
         let qd_new = [qd[0] + h * qdd[0], qd[1] + h * qdd[1]];
         self.state = JointState {
             q: [q[0] + h * qd_new[0], q[1] + h * qd_new[1]],

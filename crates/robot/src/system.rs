@@ -737,21 +737,26 @@ impl PulsrSystem {
         let mut energy = self.energy;
         let mut since_control = self.since_control;
         let sample_due = self.config.control_period * (1.0 - 1e-9);
-        for k in 0..n {
+        let bound = self.plant.model.dynamics.mass_solve_bound();
+        // The kinematics and the forces at sub-step k's start state.
+        let prepare = |plant: &Plant, k: usize, trig: &JointTrig| {
             // k as f64 (exact), by the one-instruction signed conversion
             let kf = k as i64 as f64;
-            let s = kf / nf;
-            let hand = hand0.lerp(&hand1, s);
-            if k > 0 {
-                trig = trig.advanced(self.plant.state.q);
-            }
-            let kin = self.plant.kinematics_trig(&trig);
+            let hand = hand0.lerp(&hand1, kf / nf);
+            let kin = plant.kinematics_trig(trig);
             let fs = if strap.attached {
                 strap.force_on_robot(kin.x, kin.v, hand.pos, hand.vel)
             } else {
                 [0.0; 2]
             };
             let fb = [fs[0] + push[0], fs[1] + push[1]];
+            (kf, kin, fs, fb)
+        };
+        // Segments of sub-steps between control instants: a control instant (a call)
+        // starts a segment, whose sub-steps then run with no call in between.
+        let mut k = 0;
+        let (mut kf, mut kin, mut fs, mut fb) = prepare(&self.plant, k, &trig);
+        'segments: loop {
             if since_control >= sample_due {
                 let t = self.time + kf * hs;
                 let dt = if since_control.is_infinite() {
@@ -770,23 +775,34 @@ impl PulsrSystem {
                 saturated[1] |= self.actuators.saturated[1];
             }
             let tau = self.tau_applied;
-            let qd0 = self.plant.state.qd;
-            let stop = self.plant.end_stop_torque();
-            let (jtf, fr) = self.plant.advance_with_stop(&kin, tau, fb, hs, stop);
-            impulse[0] += fs[0] * hs;
-            impulse[1] += fs[1] * hs;
-            if LEDGER {
-                // energy ledger: each generalised force times hs times the mean of the
-                // velocities before and after the sub-step, which is exactly the kinetic
-                // energy change of a symplectic Euler step at constant M
-                let qd1 = self.plant.state.qd;
-                let dq = [0.5 * hs * (qd0[0] + qd1[0]), 0.5 * hs * (qd0[1] + qd1[1])];
-                energy.motor_work += tau[0] * dq[0] + tau[1] * dq[1];
-                energy.external_work += jtf[0] * dq[0] + jtf[1] * dq[1];
-                energy.friction_loss += fr[0] * dq[0] + fr[1] * dq[1];
-                energy.end_stop_work += stop * (dq[1] - dq[0]);
+            loop {
+                let qd0 = self.plant.state.qd;
+                let stop = self.plant.end_stop_torque();
+                let (jtf, fr) = self.plant.advance_bounded(&kin, tau, fb, hs, stop, bound);
+                impulse[0] += fs[0] * hs;
+                impulse[1] += fs[1] * hs;
+                if LEDGER {
+                    // energy ledger: each generalised force times hs times the mean of the
+                    // velocities before and after the sub-step, which is exactly the kinetic
+                    // energy change of a symplectic Euler step at constant M
+                    let qd1 = self.plant.state.qd;
+                    let dq = [0.5 * hs * (qd0[0] + qd1[0]), 0.5 * hs * (qd0[1] + qd1[1])];
+                    energy.motor_work += tau[0] * dq[0] + tau[1] * dq[1];
+                    energy.external_work += jtf[0] * dq[0] + jtf[1] * dq[1];
+                    energy.friction_loss += fr[0] * dq[0] + fr[1] * dq[1];
+                    energy.end_stop_work += stop * (dq[1] - dq[0]);
+                }
+                since_control += hs;
+                k += 1;
+                if k >= n {
+                    break 'segments;
+                }
+                trig = trig.advanced(self.plant.state.q);
+                (kf, kin, fs, fb) = prepare(&self.plant, k, &trig);
+                if since_control >= sample_due {
+                    continue 'segments;
+                }
             }
-            since_control += hs;
         }
         if LEDGER {
             self.energy = energy;
@@ -820,8 +836,9 @@ impl PulsrSystem {
     }
 
     /// One control instant: sample the sensors, run the law, set the drive torques.
-    #[inline]
     /// `f_true` is the force on B (N) at this instant (strap plus push).
+    #[cold]
+    #[inline(never)]
     fn control(&mut self, t: f64, dt: f64, f_true: [f64; 2], inp: &StepInputs, hold: f64) {
         let held = self.config.control_period.max(hold);
         if self.controller.is_none() {

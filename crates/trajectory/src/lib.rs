@@ -286,6 +286,11 @@ pub struct Path {
 /// SSE4.1 `f64::floor` is a library call, once per sample.
 #[inline]
 fn floor_f64(x: f64) -> f64 {
+    // The usual case, a positive lap count below 2^52: the truncation is the floor, of the
+    // same (positive) sign (false for NaN; zeros take the general path for their sign).
+    if x > 0.0 && x < 4_503_599_627_370_496.0 {
+        return x as i64 as f64;
+    }
     // 2^52: from here on every f64 is a whole number
     if x.is_nan() || x.abs() >= 4_503_599_627_370_496.0 {
         return x.floor();
