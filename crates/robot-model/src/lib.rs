@@ -364,8 +364,11 @@ impl LumpedDynamics {
     #[inline]
     pub fn mass_solve_bound(&self) -> f64 {
         let bound = self.b.abs() * (1.0 + 1e-9);
-        let scale = self.a11.max(self.a22).max(bound);
-        if scale.is_finite() && self.a11 * self.a22 - bound * bound >= 1e-12 * scale * scale {
+        // plain compares (f64::max's NaN handling costs several instructions each): a NaN
+        // anywhere fails the final test either way
+        let max = |a: f64, b: f64| if a > b { a } else { b };
+        let scale = max(max(self.a11, self.a22), bound);
+        if scale <= f64::MAX && self.a11 * self.a22 - bound * bound >= 1e-12 * scale * scale {
             bound
         } else {
             -1.0

@@ -664,7 +664,8 @@ impl PulsrSystem {
 
     /// Advances the robot by `h` (s). See the module documentation for the order.
     pub fn step(&mut self, h: f64, inp: &StepInputs) -> Result<(), String> {
-        if !(h.is_finite() && h > 0.0) {
+        // finite and positive, in two compares (false for NaN)
+        if !(h > 0.0 && h <= f64::MAX) {
             return Err(format!("pulsr: step size {h} s: expected > 0"));
         }
         let (n, nf, hs) = self.substeps(h);
