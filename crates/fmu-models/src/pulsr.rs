@@ -153,7 +153,7 @@ pub struct PulsrParams {
 }
 
 /// The inputs of pulsr.fmu (value references 200-212). In declaration order (`repr(C)`), so
-/// that the batched set places a value by its index alone ([`INPUT_RUN`]).
+/// that the batched set places a value by its index alone (`INPUT_RUN`).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, VariableBlock)]
 #[fmu(causality = "input", variability = "continuous")]
 #[repr(C)]
@@ -278,7 +278,7 @@ const ESTIMATE: &[&str] = &[
 /// Initialization Mode dependencies (`depends`): B placed at rest relative to the hand (or
 /// target), the sensors read there; forces, torques, FES and the motor flags are 0 until
 /// the first step. In declaration order (`repr(C)`), so that the batched read finds a Real by its index
-/// alone ([`OUTPUT_RUN`]).
+/// alone (`OUTPUT_RUN`).
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize, VariableBlock)]
 #[fmu(causality = "output", variability = "continuous", depends = &[])]
 #[repr(C)]

@@ -87,7 +87,7 @@ const MOTION: &[&str] = &[
 
 /// Outputs of the trajectory FMU (value references 20-28). Initialization Mode dependencies
 /// (`depends`): the path sampled at the start time. In declaration order (`repr(C)`), so
-/// that the batched read finds an output by its index alone ([`OUTPUT_RUN`]).
+/// that the batched read finds an output by its index alone (`OUTPUT_RUN`).
 #[derive(Debug, Clone, Serialize, Deserialize, VariableBlock)]
 #[fmu(causality = "output", variability = "continuous")]
 #[repr(C)]
