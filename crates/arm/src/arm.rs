@@ -2,6 +2,7 @@
 //! internal steps (at most `max_step`, 1 ms by default).
 
 use crate::history::History;
+use crate::impedance::Impedance;
 use crate::model::ArmModel;
 use crate::muscle::{self, MuscleSoa, V_MAX};
 use crate::path::PathSoa;
@@ -871,7 +872,6 @@ impl VirtualArm {
             );
         }
         self.trig = Trig::new(self.q);
-        let n = self.model.len();
         let q = self.q;
         // Excitation = neural command + stretch reflex (eq 8, delayed) + FES on the triceps;
         // activation by the exact update with the excitation held; the Newton warm start.
@@ -889,11 +889,115 @@ impl VirtualArm {
         let z = self.subject.impedance;
         let stretch_on =
             self.controller_on && (z.reflex_short_gain > 0.0 || z.reflex_long_gain > 0.0);
+        if h != self.decay_h {
+            self.decay_h = h;
+            self.decay_u.iter_mut().for_each(|v| *v = -1.0);
+            self.decay_hat_u.iter_mut().for_each(|v| *v = -1.0);
+            self.hat_stale = true;
+        }
+        let fes = self.fes;
+        // The efference copy follows the descending command alone (its decay factors change
+        // only when the command does).
+        if self.hat_stale {
+            let (d, du) = (&mut self.decay_hat[..], &mut self.decay_hat_u[..]);
+            muscle::activation_decays_cached(&self.soa, &self.u_neural, h, d, du);
+            self.hat_stale = false;
+        }
+        // Whether the stretch sample at the end of the step is pushed (the step's loop writes
+        // it; into scratch when the healthy reflexes are off: it costs less than a second loop).
+        let stretch_push = z.reflex_short_gain > 0.0 || z.reflex_long_gain > 0.0;
+        let t_new = self.t + h;
+        let (ts, tl) = (self.t - z.reflex_short_delay, self.t - z.reflex_long_delay);
+        // The vector path: the muscles' whole step in one pass (see muscle/simd/step.rs).
+        #[cfg(target_arch = "x86_64")]
+        let vector = crate::cpu::avx2();
+        // Builds the pass's arrays and runs it: Some(its Newton iterations and torque).
+        #[cfg(target_arch = "x86_64")]
+        macro_rules! fused {
+            ($self:ident, $avx2:expr, $excite:expr, $slot:expr) => {{
+                let inp = muscle::StepIn {
+                    soa: &$self.soa,
+                    consts: &$self.model.consts,
+                    paths: &$self.path_soa,
+                    excite: $excite,
+                    u_neural: &$self.u_neural,
+                    decay_hat: &$self.decay_hat,
+                    fce_scale: &$self.fce_scale,
+                    x: &$self.x,
+                    x_prev: &$self.x_prev,
+                    lam: &$self.lam,
+                    lam_dot: &$self.lam_dot,
+                    q,
+                    qd: $self.qd,
+                    h,
+                    dt: t_new - $self.lam_t,
+                    impedance: $self.controller_on.then_some(z),
+                    w: z.reflex_velocity_weight,
+                };
+                let out = muscle::StepOut {
+                    a_hat: &mut $self.a_hat,
+                    exc: &mut $self.exc,
+                    decay: &mut $self.decay,
+                    decay_u: &mut $self.decay_u,
+                    act: &mut $self.act,
+                    len: &mut $self.scratch_l,
+                    guess: &mut $self.scratch_guess,
+                    x_new: &mut $self.x_new,
+                    force_hill: &mut $self.force_hill,
+                    vfib: &mut $self.vfib,
+                    force: &mut $self.force,
+                    ldot: &mut $self.ldot,
+                    stretch: $slot,
+                };
+                muscle::fused_step($avx2, &inp, out)
+            }};
+        }
+        // The rest of the step after the pass.
+        #[cfg(target_arch = "x86_64")]
+        macro_rules! finish {
+            ($self:ident, $done:expr) => {{
+                let (iterations, tau) = $done;
+                $self.newton_iterations += iterations;
+                // The new lengths become the state and the old ones the previous state.
+                std::mem::swap(&mut $self.x_prev, &mut $self.x);
+                std::mem::swap(&mut $self.x, &mut $self.x_new);
+                $self.tau_muscle = tau;
+                $self.t = t_new;
+                $self.push_histories(false);
+                return;
+            }};
+        }
+        // Without spastic reflexes and FES the pass forms the excitations itself, and writes
+        // the stretch sample straight into its slot.
+        #[cfg(target_arch = "x86_64")]
+        if let Some(avx2) = vector.filter(|_| !reflex_on && !(fes > 0.0)) {
+            if !stretch_on {
+                let slot = match stretch_push {
+                    true => Some(self.stretch.push_slot(t_new)),
+                    false => None,
+                };
+                finish!(self, fused!(self, avx2, muscle::Excite::Clip, slot));
+            } else if let Some((bs, bl, slot)) = {
+                let [_, _, _, hs, hl] = &mut self.hints;
+                self.stretch.between2_push((ts, hs), (tl, hl), t_new)
+            } {
+                let excite = muscle::Excite::Lerp {
+                    z: &z,
+                    a_cmd: &self.a_cmd,
+                    sa: bs.a,
+                    sb: bs.b,
+                    ss: bs.s,
+                    la: bl.a,
+                    lb: bl.b,
+                    ls: bl.s,
+                };
+                finish!(self, fused!(self, avx2, excite, Some(slot)));
+            }
+        }
         // The two delayed stretch signals: as the samples they interpolate between (the
         // reflex loop below forms them), or, when a read copies a sample (early in a trial),
         // read into scratch.
         let stretch_between = if stretch_on {
-            let (ts, tl) = (self.t - z.reflex_short_delay, self.t - z.reflex_long_delay);
             let bs = self.stretch.between_hinted(ts, &mut self.hints[3]);
             let bl = self.stretch.between_hinted(tl, &mut self.hints[4]);
             match (bs, bl) {
@@ -908,58 +1012,55 @@ impl VirtualArm {
         } else {
             None
         };
-        if h != self.decay_h {
-            self.decay_h = h;
-            self.decay_u.iter_mut().for_each(|v| *v = -1.0);
-            self.decay_hat_u.iter_mut().for_each(|v| *v = -1.0);
-            self.hat_stale = true;
+        let spastic = reflex_on.then_some(Spastic {
+            sp: &sp,
+            slot: &self.sp_slot,
+            delayed: &self.scratch_r,
+        });
+        let fes_count = (fes > 0.0).then_some((fes, &self.fes_count[..]));
+        // Excitations the pass cannot form (spastic reflexes, FES, copied stretch signals).
+        #[cfg(target_arch = "x86_64")]
+        if let Some(avx2) = vector {
+            form_excitations(
+                &mut self.exc,
+                &self.u_neural,
+                spastic,
+                stretch_between,
+                Reads {
+                    z: stretch_on.then_some(&z),
+                    a_cmd: &self.a_cmd,
+                    e_s: &self.scratch_es,
+                    e_l: &self.scratch_el,
+                },
+                fes_count,
+            );
+            let slot = match stretch_push {
+                true => Some(self.stretch.push_slot(t_new)),
+                false => None,
+            };
+            finish!(self, fused!(self, avx2, muscle::Excite::Given, slot));
         }
-        let fes = self.fes;
         let consts = &self.model.consts[..];
-        let (u_neural, sp_slot, fes_count) =
-            (&self.u_neural[..], &self.sp_slot[..], &self.fes_count[..]);
-        let (a_cmd, e_s, e_l) = (&self.a_cmd[..], &self.scratch_es[..], &self.scratch_el[..]);
+        let u_neural = &self.u_neural[..];
         let (exc, act) = (&mut self.exc[..], &mut self.act[..]);
         let (decay, decay_u) = (&mut self.decay[..], &mut self.decay_u[..]);
-        let (a_hat, decay_hat, decay_hat_u) = (
-            &mut self.a_hat[..],
-            &mut self.decay_hat[..],
-            &mut self.decay_hat_u[..],
-        );
+        let (a_hat, decay_hat) = (&mut self.a_hat[..], &self.decay_hat[..]);
         let (x, x_prev) = (&mut self.x[..], &mut self.x_prev[..]);
         let (len, guess) = (&mut self.scratch_l[..], &mut self.scratch_guess[..]);
-        // The efference copy follows the descending command alone (its decay factors change
-        // only when the command does).
-        if self.hat_stale {
-            muscle::activation_decays_cached(&self.soa, u_neural, h, decay_hat, decay_hat_u);
-            self.hat_stale = false;
-        }
         simd_loops::follow(u_neural, decay_hat, a_hat);
-        // Each muscle's excitation is summed in the order u_neural + spastic + healthy reflex,
-        // then clipped, then FES is added.
-        exc.copy_from_slice(u_neural);
-        if reflex_on {
-            for i in 0..n {
-                let k = sp_slot[i];
-                if k != usize::MAX {
-                    let (xl, vl) = (self.scratch_r[k], self.scratch_r[n_sp + k]);
-                    exc[i] += spastic_excitation(&sp, xl, vl);
-                }
-            }
-        }
-        match stretch_between {
-            Some((bs, bl)) => simd_loops::add_reflex_lerp_clamp(
-                &z, a_cmd, bs.a, bs.b, bs.s, bl.a, bl.b, bl.s, exc,
-            ),
-            None => simd_loops::add_reflex_clamp(stretch_on.then_some(&z), a_cmd, e_s, e_l, exc),
-        }
-        if fes > 0.0 {
-            for i in 0..n {
-                for _ in 0..fes_count[i] {
-                    exc[i] = (exc[i] + fes).min(1.0);
-                }
-            }
-        }
+        form_excitations(
+            exc,
+            u_neural,
+            spastic,
+            stretch_between,
+            Reads {
+                z: stretch_on.then_some(&z),
+                a_cmd: &self.a_cmd,
+                e_s: &self.scratch_es,
+                e_l: &self.scratch_el,
+            },
+            fes_count,
+        );
         muscle::activation_decays_cached(&self.soa, exc, h, decay, decay_u);
         // The branch-free rest, vectorised.
         simd_loops::before_solve(&self.path_soa, q, exc, decay, act, x, x_prev, len, guess);
@@ -1027,5 +1128,61 @@ impl VirtualArm {
         self.tau_muscle = tau_m;
         self.t += h;
         self.push_histories(false);
+    }
+}
+
+/// The spastic reflexes' inputs: parameters, each muscle's slot in the spastic group
+/// (usize::MAX if not spastic) and the delayed fibre lengths and velocities of the group.
+#[derive(Clone, Copy)]
+struct Spastic<'a> {
+    sp: &'a crate::subject::Spasticity,
+    slot: &'a [usize],
+    delayed: &'a [f64],
+}
+
+/// The healthy reflexes' inputs when their stretch signals were read into arrays: the
+/// impedance (None: reflexes off), the descending command and the short and long signals.
+#[derive(Clone, Copy)]
+struct Reads<'a> {
+    z: Option<&'a Impedance>,
+    a_cmd: &'a [f64],
+    e_s: &'a [f64],
+    e_l: &'a [f64],
+}
+
+/// Each muscle's excitation, summed in the order u_neural + spastic + healthy reflex, then
+/// clipped, then FES (level, and how often each muscle is listed) added.
+fn form_excitations(
+    exc: &mut [f64],
+    u_neural: &[f64],
+    spastic: Option<Spastic>,
+    between: Option<(crate::history::Between, crate::history::Between)>,
+    reads: Reads,
+    fes: Option<(f64, &[u32])>,
+) {
+    let n = exc.len();
+    exc.copy_from_slice(&u_neural[..n]);
+    if let Some(s) = spastic {
+        let n_sp = s.delayed.len() / 2;
+        for i in 0..n {
+            let k = s.slot[i];
+            if k != usize::MAX {
+                let (xl, vl) = (s.delayed[k], s.delayed[n_sp + k]);
+                exc[i] += spastic_excitation(s.sp, xl, vl);
+            }
+        }
+    }
+    match (between, reads.z) {
+        (Some((bs, bl)), Some(z)) => simd_loops::add_reflex_lerp_clamp(
+            z, reads.a_cmd, bs.a, bs.b, bs.s, bl.a, bl.b, bl.s, exc,
+        ),
+        _ => simd_loops::add_reflex_clamp(reads.z, reads.a_cmd, reads.e_s, reads.e_l, exc),
+    }
+    if let Some((fes, count)) = fes {
+        for i in 0..n {
+            for _ in 0..count[i] {
+                exc[i] = (exc[i] + fes).min(1.0);
+            }
+        }
     }
 }

@@ -27,6 +27,17 @@ pub fn vector_paths() -> bool {
     }
 }
 
+/// Proof that the CPU has AVX2 and the vector paths were chosen: only [`avx2`] makes one, so a
+/// caller that asked once keeps to that answer even if another thread flips the switch.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Avx2(());
+
+/// [`vector_paths`] as a proof to hand to the vector code.
+#[inline]
+pub(crate) fn avx2() -> Option<Avx2> {
+    vector_paths().then_some(Avx2(()))
+}
+
 /// [`vector_paths`]'s first answer (and its first after a switch), remembered; decided again
 /// if the switch moved meanwhile (another thread), so that a stale answer does not stay.
 #[cold]

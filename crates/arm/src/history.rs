@@ -147,6 +147,61 @@ impl History {
         self.between(i, t)
     }
 
+    /// Two reads of [`History::between_hinted`] (at `t1` and `t2`, with their hints) and a
+    /// [`History::push_slot`] at `t_new` together, for a caller that forms the new sample from
+    /// the samples it reads: the two pairs of samples with their weights and the new slot.
+    /// None, having pushed nothing, when either read would not interpolate or the new slot is
+    /// one the reads use (a short history); the hints may have moved, which changes no result.
+    #[inline]
+    pub fn between2_push(
+        &mut self,
+        (t1, hint1): (f64, &mut usize),
+        (t2, hint2): (f64, &mut usize),
+        t_new: f64,
+    ) -> Option<(Between<'_>, Between<'_>, &mut [f64])> {
+        if self.len == 0 {
+            return None;
+        }
+        let i1 = self.find_hinted(t1, hint1);
+        let i2 = self.find_hinted(t2, hint2);
+        let (j1, s1) = self.between_slots(i1, t1)?;
+        let (j2, s2) = self.between_slots(i2, t2)?;
+        let p = if self.head + 1 == self.cap {
+            0
+        } else {
+            self.head + 1
+        };
+        if p == i1 || p == j1 || p == i2 || p == j2 {
+            return None;
+        }
+        // push_slot's bookkeeping
+        self.head = p;
+        self.times[p] = t_new;
+        self.len = (self.len + 1).min(self.cap);
+        let w = self.width;
+        debug_assert!(self.data.len() == self.cap * w);
+        let data = self.data.as_mut_ptr();
+        // SAFETY: slots i1, j1, i2, j2 and p are below cap, so all five slices lie in `data`
+        // (cap * w values), and p differs from the other four, so the mutable slice overlaps
+        // none of the shared ones; they borrow `self` mutably for their lifetime.
+        unsafe {
+            let at = |k: usize| std::slice::from_raw_parts(data.add(k * w), w);
+            Some((
+                Between {
+                    a: at(i1),
+                    b: at(j1),
+                    s: s1,
+                },
+                Between {
+                    a: at(i2),
+                    b: at(j2),
+                    s: s2,
+                },
+                std::slice::from_raw_parts_mut(data.add(p * w), w),
+            ))
+        }
+    }
+
     /// The slot [`History::at_hinted`] reads from (`len > 0`).
     #[inline(always)]
     fn find_hinted(&self, t: f64, hint: &mut usize) -> usize {
@@ -203,6 +258,17 @@ impl History {
     #[inline(always)]
     fn between(&self, i: usize, t: f64) -> Option<Between<'_>> {
         let w = self.width;
+        let (j, s) = self.between_slots(i, t)?;
+        Some(Between {
+            a: &self.data[i * w..i * w + w],
+            b: &self.data[j * w..j * w + w],
+            s,
+        })
+    }
+
+    /// [`History::between`]'s newer slot and weight.
+    #[inline(always)]
+    fn between_slots(&self, i: usize, t: f64) -> Option<(usize, f64)> {
         let ti = self.times[i];
         if ti > t || i == self.head {
             return None;
@@ -214,11 +280,7 @@ impl History {
         } else {
             0.0
         };
-        Some(Between {
-            a: &self.data[i * w..i * w + w],
-            b: &self.data[j * w..j * w + w],
-            s,
-        })
+        Some((j, s))
     }
 }
 

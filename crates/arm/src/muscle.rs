@@ -10,6 +10,18 @@ use serde::{Deserialize, Serialize};
 
 #[cfg(target_arch = "x86_64")]
 mod simd;
+#[cfg(target_arch = "x86_64")]
+pub(crate) use simd::step::{Excite, StepIn, StepOut};
+
+/// The muscle part of a step in one AVX2 pass (see `muscle/simd/step.rs`): the Newton
+/// iterations and the muscle torque (N m). Every array must hold the `soa.len()` muscles (the
+/// pass slices each once and panics before its first vector load otherwise).
+#[cfg(target_arch = "x86_64")]
+#[inline]
+pub(crate) fn fused_step(_avx2: crate::cpu::Avx2, inp: &StepIn, o: StepOut) -> (u64, [f64; 2]) {
+    // SAFETY: the token proves AVX2; the pass checks every array's length before using it.
+    unsafe { simd::step::step(inp, o) }
+}
 
 /// Width of the Gaussian force-length curve (paper eq 4: W = 0.56).
 pub const W: f64 = 0.56;

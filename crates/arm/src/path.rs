@@ -41,10 +41,10 @@ impl PathPoly {
 /// [`PathPoly::moment_arms`], in the same order (bitwise the same values).
 #[derive(Debug, Clone, Default, Serialize, Deserialize)]
 pub struct PathSoa {
-    a0: Vec<f64>,
-    c1: [Vec<f64>; 2],
-    c2: [Vec<f64>; 2],
-    offset: [Vec<f64>; 2],
+    pub(crate) a0: Vec<f64>,
+    pub(crate) c1: [Vec<f64>; 2],
+    pub(crate) c2: [Vec<f64>; 2],
+    pub(crate) offset: [Vec<f64>; 2],
 }
 
 impl PathSoa {

@@ -16,6 +16,8 @@ use super::{
 use crate::exp::{INV_LN2_N, LN2_N_HI, LN2_N_LO, POW2_FRAC, ROUND};
 use std::arch::x86_64::*;
 
+pub(crate) mod step;
+
 /// A fibre the vector first iteration left unfinished: its muscle `i`, the clamped start `x`,
 /// the residual `r`, its slope `dr`, the tendon force `f4` and its slope `df4` (normalised),
 /// for [`super::Balance::decide`] to go on from.
