@@ -970,7 +970,7 @@ impl VirtualArm {
         // Without spastic reflexes and FES the pass forms the excitations itself, and writes
         // the stretch sample straight into its slot.
         #[cfg(target_arch = "x86_64")]
-        if let Some(avx2) = vector.filter(|_| !reflex_on && !(fes > 0.0)) {
+        if let Some(avx2) = vector.filter(|_| !reflex_on && fes <= 0.0) {
             if !stretch_on {
                 let slot = match stretch_push {
                     true => Some(self.stretch.push_slot(t_new)),
@@ -1084,17 +1084,14 @@ impl VirtualArm {
         std::mem::swap(&mut self.x, &mut self.x_new);
         // Planned lengths at the end of this step; a relaxed arm plans nothing, so its muscles
         // show only their Hill force. The stretch signal of the sample at the end of the step
-        // (push_histories' for it) comes from the same loop (into scratch when the healthy
-        // reflexes are off: it costs less than a second loop).
-        let z = &self.subject.impedance;
-        let stretch_push = z.reflex_short_gain > 0.0 || z.reflex_long_gain > 0.0;
+        // (push_histories' for it) comes from the same loop.
         let after = simd_loops::AfterSolve {
             paths: &self.path_soa,
             q,
             qd: self.qd,
             h,
-            dt: self.t + h - self.lam_t,
-            impedance: self.controller_on.then_some(self.subject.impedance),
+            dt: t_new - self.lam_t,
+            impedance: self.controller_on.then_some(z),
             x: &self.x[..],
             x_prev: &self.x_prev[..],
             force_hill: &self.force_hill[..],
@@ -1110,7 +1107,7 @@ impl VirtualArm {
             tq0: &mut self.scratch_tq0[..],
             tq1: &mut self.scratch_tq1[..],
             stretch: if stretch_push {
-                self.stretch.push_slot(self.t + h)
+                self.stretch.push_slot(t_new)
             } else {
                 &mut self.scratch_stretch[..]
             },
@@ -1126,7 +1123,7 @@ impl VirtualArm {
             tau_m[1] += t1;
         }
         self.tau_muscle = tau_m;
-        self.t += h;
+        self.t = t_new;
         self.push_histories(false);
     }
 }
@@ -1174,7 +1171,15 @@ fn form_excitations(
     }
     match (between, reads.z) {
         (Some((bs, bl)), Some(z)) => simd_loops::add_reflex_lerp_clamp(
-            z, reads.a_cmd, bs.a, bs.b, bs.s, bl.a, bl.b, bl.s, exc,
+            z,
+            reads.a_cmd,
+            bs.a,
+            bs.b,
+            bs.s,
+            bl.a,
+            bl.b,
+            bl.s,
+            exc,
         ),
         _ => simd_loops::add_reflex_clamp(reads.z, reads.a_cmd, reads.e_s, reads.e_l, exc),
     }

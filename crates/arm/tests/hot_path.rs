@@ -485,3 +485,75 @@ fn batched_activation_inversion_is_the_one_muscle_solve_bit_for_bit() {
         }
     }
 }
+
+#[test]
+fn one_pass_step_equals_the_separate_loops_for_any_muscle_count() {
+    // The vector step (four muscles per lane group, the rest one at a time) against the
+    // scalar loops on models of 16 to 19 muscles (tails of 0 to 3), every subject, with an
+    // interaction force, FES from the middle on, a communication step that is not a whole
+    // number of 1 ms steps on the odd models, and a relaxed arm (no command, no impedance)
+    // at the end of the even ones.
+    let base: pulsr_arm::model::ModelFile =
+        serde_json::from_str(pulsr_arm::model::DEFAULT_MODEL_JSON).unwrap();
+    let e = Ellipse::paper([
+        DEFAULT_SHOULDER[0],
+        DEFAULT_SHOULDER[1] + ELLIPSE_CENTRE_FROM_SHOULDER,
+    ]);
+    let targets: Vec<_> = (0..400).map(|k| e.target(k as f64 * 1.3e-3)).collect();
+    for extra in 0..4 {
+        let mut f = base.clone();
+        for k in 0..extra {
+            let mut m = f.muscles[(5 * k + 3) % base.muscles.len()].clone();
+            m.name = format!("{}_copy{k}", m.name);
+            m.fmax_n *= 0.7;
+            m.pennation_deg = if k == 1 { 0.0 } else { m.pennation_deg + 4.0 };
+            f.muscles.push(m);
+        }
+        let mut model = ArmModel::from_file(&f).unwrap();
+        assert_eq!(model.len(), 16 + extra);
+        model.skeleton.shoulder = DEFAULT_SHOULDER;
+        let h = if extra % 2 == 1 { 1.3e-3 } else { 1e-3 };
+        let run = |s: Subject, scalar: bool| {
+            pulsr_arm::cpu::set_scalar_only(scalar);
+            let mut a = VirtualArm::new(model.clone(), s.params(), 9).unwrap();
+            a.initialize(0.0, targets[0], [0.0; 2], 0.0);
+            let mut trace = Vec::new();
+            for (k, tg) in targets.iter().enumerate() {
+                if k == 330 && extra % 2 == 0 {
+                    a.relax();
+                }
+                let f = [2.0 * (k as f64 * 0.02).cos(), 1.5];
+                a.set_inputs(*tg, f, if k > 200 { 0.3 } else { 0.0 });
+                a.step(h);
+                let p = a.hand();
+                trace.extend([p[0].to_bits(), p[1].to_bits()]);
+                for v in [
+                    a.forces(),
+                    a.hill_forces(),
+                    a.fibre_lengths(),
+                    a.activations(),
+                ] {
+                    trace.extend(v.iter().map(|v| v.to_bits()));
+                }
+                trace.extend(a.excitations().iter().map(|v| v.to_bits()));
+                let t = a.muscle_torque();
+                trace.extend([t[0].to_bits(), t[1].to_bits()]);
+            }
+            pulsr_arm::cpu::set_scalar_only(false);
+            (trace, a.newton_iterations())
+        };
+        for s in Subject::ALL {
+            let (vector, it_v) = run(s, false);
+            let (scalar, it_s) = run(s, true);
+            assert_eq!(it_v, it_s, "{} muscles, {}", 16 + extra, s.name());
+            let first = vector.iter().zip(&scalar).position(|(a, b)| a != b);
+            assert_eq!(
+                first,
+                None,
+                "{} muscles, {}: first difference at value {first:?}",
+                16 + extra,
+                s.name()
+            );
+        }
+    }
+}

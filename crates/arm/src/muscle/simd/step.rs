@@ -144,10 +144,17 @@ pub(crate) unsafe fn step(inp: &StepIn, o: StepOut) -> (u64, [f64; 2]) {
     let (lam, lam_dot, lceopt) = (&inp.lam[..n], &inp.lam_dot[..n], &k.lceopt[..n]);
     let (c1, c2) = (&k.c1[..n], &k.c2[..n]);
     let consts = &inp.consts[..n];
-    let (a_hat, exc, decay, decay_u) = (&mut a_hat[..n], &mut exc[..n], &mut decay[..n], &mut decay_u[..n]);
+    let (a_hat, exc, decay, decay_u) = (
+        &mut a_hat[..n],
+        &mut exc[..n],
+        &mut decay[..n],
+        &mut decay_u[..n],
+    );
     let (act, len, guess) = (&mut act[..n], &mut len[..n], &mut guess[..n]);
     let (x_new, force_hill, vfib) = (&mut x_new[..n], &mut force_hill[..n], &mut vfib[..n]);
     let (force, ldot) = (&mut force[..n], &mut ldot[..n]);
+    // Not Option::map: its closure was left out of line here (no AVX2 features of its own).
+    #[allow(clippy::manual_map)]
     let mut stretch = match stretch {
         Some(e) => Some(&mut e[..n]),
         None => None,
@@ -162,7 +169,16 @@ pub(crate) unsafe fn step(inp: &StepIn, o: StepOut) -> (u64, [f64; 2]) {
             la,
             lb,
             ls,
-        } => Some((z, &a_cmd[..n], &sa[..n], &sb[..n], ss, &la[..n], &lb[..n], ls)),
+        } => Some((
+            z,
+            &a_cmd[..n],
+            &sa[..n],
+            &sb[..n],
+            ss,
+            &la[..n],
+            &lb[..n],
+            ls,
+        )),
         _ => None,
     };
     let clip = matches!(inp.excite, Excite::Clip);
@@ -180,7 +196,10 @@ pub(crate) unsafe fn step(inp: &StepIn, o: StepOut) -> (u64, [f64; 2]) {
         st!(
             a_hat,
             i,
-            _mm256_add_pd(u, _mm256_mul_pd(_mm256_sub_pd(ld!(a_hat, i), u), ld!(decay_hat, i)))
+            _mm256_add_pd(
+                u,
+                _mm256_mul_pd(_mm256_sub_pd(ld!(a_hat, i), u), ld!(decay_hat, i))
+            )
         );
         // Excitation: clamp(x, 0, 1) is min(1, max(0, x)) with the bound first (a NaN stays).
         if let Some((z, a_cmd, sa, sb, ss, la, lb, ls)) = lerp {
@@ -211,11 +230,18 @@ pub(crate) unsafe fn step(inp: &StepIn, o: StepOut) -> (u64, [f64; 2]) {
         st!(
             act,
             i,
-            _mm256_add_pd(e, _mm256_mul_pd(_mm256_sub_pd(ld!(act, i), e), ld!(decay, i)))
+            _mm256_add_pd(
+                e,
+                _mm256_mul_pd(_mm256_sub_pd(ld!(act, i), e), ld!(decay, i))
+            )
         );
         // Warm start and musculotendon lengths at the end of the step.
         let x0 = ld!(x, i);
-        st!(guess, i, _mm256_sub_pd(_mm256_mul_pd(two, x0), ld!(x_prev, i)));
+        st!(
+            guess,
+            i,
+            _mm256_sub_pd(_mm256_mul_pd(two, x0), ld!(x_prev, i))
+        );
         let d0 = _mm256_sub_pd(set!(q[0]), ld!(o0, i));
         let d1 = _mm256_sub_pd(set!(q[1]), ld!(o1, i));
         let (k10, k11, k20, k21) = (ld!(c10, i), ld!(c11, i), ld!(c20, i), ld!(c21, i));
@@ -262,8 +288,14 @@ pub(crate) unsafe fn step(inp: &StepIn, o: StepOut) -> (u64, [f64; 2]) {
             i,
             _mm256_div_pd(_mm256_sub_pd(ld!(x_new, i), x0), set!(h))
         );
-        let r0 = neg(_mm256_add_pd(k10, _mm256_mul_pd(_mm256_mul_pd(two, k20), d0)));
-        let r1 = neg(_mm256_add_pd(k11, _mm256_mul_pd(_mm256_mul_pd(two, k21), d1)));
+        let r0 = neg(_mm256_add_pd(
+            k10,
+            _mm256_mul_pd(_mm256_mul_pd(two, k20), d0),
+        ));
+        let r1 = neg(_mm256_add_pd(
+            k11,
+            _mm256_mul_pd(_mm256_mul_pd(two, k21), d1),
+        ));
         let ld_ = neg(_mm256_add_pd(
             _mm256_mul_pd(r0, set!(qd[0])),
             _mm256_mul_pd(r1, set!(qd[1])),
