@@ -680,50 +680,81 @@ impl VirtualArm {
         // the response to a perturbation is left to the muscles' impedance and reflexes. The
         // planned lengths are also the reference of that impedance, valid `activation_lead`
         // ahead and extrapolated linearly from there.
-        let mut tau_pass = [0.0; 2];
         let floor = self.subject.error.cocontraction;
         let n = self.model.len();
-        // Planned lengths and rates at the feed-forward posture, lengths now.
-        let (r0, r1) = (&mut self.tick_r0[..n], &mut self.tick_r1[..n]);
-        simd_loops::plan_paths(
-            &self.path_soa,
-            [q_ff, qd_ff, self.q],
-            &mut self.lam[..n],
-            &mut self.lam_dot[..n],
-            r0,
-            r1,
-            &mut self.tick_len[..n],
-        );
-        muscle::planned_forces(
-            &self.soa,
-            &self.model.consts[..n],
-            &muscle::Plan {
-                x: &self.x[..n],
-                len: &self.tick_len[..n],
-                lam: &self.lam[..n],
-                lam_dot: &self.lam_dot[..n],
-                fce_scale: &self.fce_scale[..n],
-            },
-            &mut self.tick_fa[..n],
-            &mut self.tick_fp[..n],
-        );
-        // The columns, the bounds and the passive torques (the step's torque scratch holds
-        // each muscle's, summed here in the muscles' order).
-        let (p0, p1) = (&mut self.scratch_tq0[..n], &mut self.scratch_tq1[..n]);
-        simd_loops::columns(
-            (&self.tick_r0[..n], &self.tick_r1[..n]),
-            (&self.tick_fa[..n], &self.tick_fp[..n]),
-            floor,
-            &mut self.cols[..n],
-            &mut self.lb[..n],
-            &mut self.ub[..n],
-            p0,
-            p1,
-        );
-        for (p0, p1) in p0.iter().zip(p1.iter()) {
-            tau_pass[0] += p0;
-            tau_pass[1] += p1;
-        }
+        // One AVX2 pass for all of it where the CPU has it (muscle/simd/tick.rs).
+        #[cfg(target_arch = "x86_64")]
+        let fused = crate::cpu::avx2().map(|avx2| {
+            let inp = muscle::TickIn {
+                soa: &self.soa,
+                consts: &self.model.consts,
+                paths: &self.path_soa,
+                q: [q_ff, qd_ff, self.q],
+                x: &self.x,
+                fce_scale: &self.fce_scale,
+                floor,
+            };
+            let out = muscle::TickOut {
+                lam: &mut self.lam,
+                lam_dot: &mut self.lam_dot,
+                len: &mut self.tick_len,
+                fa: &mut self.tick_fa,
+                fp: &mut self.tick_fp,
+                cols: &mut self.cols,
+                lb: &mut self.lb,
+                ub: &mut self.ub,
+            };
+            muscle::fused_tick(avx2, &inp, out)
+        });
+        #[cfg(not(target_arch = "x86_64"))]
+        let fused: Option<[f64; 2]> = None;
+        let tau_pass = if let Some(tau_pass) = fused {
+            tau_pass
+        } else {
+            let mut tau_pass = [0.0; 2];
+            // Planned lengths and rates at the feed-forward posture, lengths now.
+            let (r0, r1) = (&mut self.tick_r0[..n], &mut self.tick_r1[..n]);
+            simd_loops::plan_paths(
+                &self.path_soa,
+                [q_ff, qd_ff, self.q],
+                &mut self.lam[..n],
+                &mut self.lam_dot[..n],
+                r0,
+                r1,
+                &mut self.tick_len[..n],
+            );
+            muscle::planned_forces(
+                &self.soa,
+                &self.model.consts[..n],
+                &muscle::Plan {
+                    x: &self.x[..n],
+                    len: &self.tick_len[..n],
+                    lam: &self.lam[..n],
+                    lam_dot: &self.lam_dot[..n],
+                    fce_scale: &self.fce_scale[..n],
+                },
+                &mut self.tick_fa[..n],
+                &mut self.tick_fp[..n],
+            );
+            // The columns, the bounds and the passive torques (the step's torque scratch holds
+            // each muscle's, summed here in the muscles' order).
+            let (p0, p1) = (&mut self.scratch_tq0[..n], &mut self.scratch_tq1[..n]);
+            simd_loops::columns(
+                (&self.tick_r0[..n], &self.tick_r1[..n]),
+                (&self.tick_fa[..n], &self.tick_fp[..n]),
+                floor,
+                &mut self.cols[..n],
+                &mut self.lb[..n],
+                &mut self.ub[..n],
+                p0,
+                p1,
+            );
+            for (p0, p1) in p0.iter().zip(p1.iter()) {
+                tau_pass[0] += p0;
+                tau_pass[1] += p1;
+            }
+            tau_pass
+        };
         let res = self.so.solve(
             &self.cols,
             [tau[0] - tau_pass[0], tau[1] - tau_pass[1]],
@@ -767,13 +798,13 @@ impl VirtualArm {
                 *d = muscle::activation_decays(mc, tau_lead);
             }
         }
-        for i in 0..n {
-            self.noise[i] = rho * self.noise[i] + sig * self.rng.normal();
+        let (noise, a_cmd, rng) = (&mut self.noise[..n], &mut self.a_cmd[..n], &mut self.rng);
+        for (v, a_cmd) in noise.iter_mut().zip(a_cmd.iter_mut()) {
+            *v = rho * *v + sig * rng.normal();
             // Signal-dependent noise on the voluntary (task) part of the command; the tonic
             // co-contraction floor is held steady.
-            let task = (self.a_cmd[i] - floor).max(0.0);
-            let a = (floor + task * (1.0 + e.noise_coefficient * self.noise[i])).clamp(0.0, 1.0);
-            self.a_cmd[i] = a;
+            let task = (*a_cmd - floor).max(0.0);
+            *a_cmd = (floor + task * (1.0 + e.noise_coefficient * *v)).clamp(0.0, 1.0);
         }
         // 6. Excitations reaching the wanted activations `activation_lead` ahead.
         muscle::invert_activations(
@@ -904,14 +935,14 @@ impl VirtualArm {
             self.hat_stale = false;
         }
         // Whether the stretch sample at the end of the step is pushed (the step's loop writes
-        // it; into scratch when the healthy reflexes are off: it costs less than a second loop).
+        // it).
         let stretch_push = z.reflex_short_gain > 0.0 || z.reflex_long_gain > 0.0;
         let t_new = self.t + h;
         let (ts, tl) = (self.t - z.reflex_short_delay, self.t - z.reflex_long_delay);
         // The vector path: the muscles' whole step in one pass (see muscle/simd/step.rs).
         #[cfg(target_arch = "x86_64")]
         let vector = crate::cpu::avx2();
-        // Builds the pass's arrays and runs it: Some(its Newton iterations and torque).
+        // Builds the pass's arrays and runs it: its Newton iterations and torque.
         #[cfg(target_arch = "x86_64")]
         macro_rules! fused {
             ($self:ident, $avx2:expr, $excite:expr, $slot:expr) => {{

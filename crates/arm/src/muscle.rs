@@ -12,6 +12,18 @@ use serde::{Deserialize, Serialize};
 mod simd;
 #[cfg(target_arch = "x86_64")]
 pub(crate) use simd::step::{Excite, StepIn, StepOut};
+#[cfg(target_arch = "x86_64")]
+pub(crate) use simd::tick::{TickIn, TickOut};
+
+/// The per-muscle part of a control tick before the static optimisation in one AVX2 pass
+/// (see `muscle/simd/tick.rs`): the passive torques (N m). Every array must hold the
+/// `soa.len()` muscles (the pass slices each once and panics before its first load otherwise).
+#[cfg(target_arch = "x86_64")]
+#[inline]
+pub(crate) fn fused_tick(_avx2: crate::cpu::Avx2, inp: &TickIn, o: TickOut) -> [f64; 2] {
+    // SAFETY: the token proves AVX2; the pass checks every array's length before using it.
+    unsafe { simd::tick::tick(inp, o) }
+}
 
 /// The muscle part of a step in one AVX2 pass (see `muscle/simd/step.rs`): the Newton
 /// iterations and the muscle torque (N m). Every array must hold the `soa.len()` muscles (the
@@ -923,15 +935,8 @@ pub fn invert_activations(
     let mut i = 0;
     #[cfg(target_arch = "x86_64")]
     if soa.n == n && simd::available() {
-        while i + 4 <= n {
-            // SAFETY: AVX2 is present and every slice holds index i + 3.
-            if !unsafe { simd::invert4(&soa.c1, &soa.c2, i, a0, a_target, tau, decays, u) } {
-                for j in i..i + 4 {
-                    u[j] = invert_activation_with(&consts[j], a0[j], a_target[j], tau, decays[j]);
-                }
-            }
-            i += 4;
-        }
+        // SAFETY: AVX2 is present and every slice has n values.
+        i = unsafe { simd::inverts(consts, &soa.c1, &soa.c2, a0, a_target, tau, decays, u) };
     }
     #[cfg(not(target_arch = "x86_64"))]
     let _ = soa;

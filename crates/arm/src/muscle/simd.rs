@@ -17,6 +17,7 @@ use crate::exp::{INV_LN2_N, LN2_N_HI, LN2_N_LO, POW2_FRAC, ROUND};
 use std::arch::x86_64::*;
 
 pub(crate) mod step;
+pub(crate) mod tick;
 
 /// A fibre the vector first iteration left unfinished: its muscle `i`, the clamped start `x`,
 /// the residual `r`, its slope `dr`, the tendon force `f4` and its slope `df4` (normalised),
@@ -507,6 +508,41 @@ pub(super) unsafe fn planned4(
     true
 }
 
+/// [`super::invert_activations`] for every four muscles `0..n / 4 * 4` in one call (four at a
+/// time with [`invert4`], the scalar solve for any four it declines); returns where the
+/// caller's scalar loop goes on.
+///
+/// # Safety
+/// The CPU must have AVX2 ([`available`]); `c1`, `c2`, `a0`, `a_target`, `decays`, `u_out`
+/// and `consts` must all have the same length n.
+#[target_feature(enable = "avx2")]
+#[allow(clippy::too_many_arguments)]
+pub(super) unsafe fn inverts(
+    consts: &[super::MuscleConsts],
+    c1: &[f64],
+    c2: &[f64],
+    a0: &[f64],
+    a_target: &[f64],
+    tau: f64,
+    decays: &[(f64, f64)],
+    u_out: &mut [f64],
+) -> usize {
+    let n = consts.len();
+    let (c1, c2, a0, a_target) = (&c1[..n], &c2[..n], &a0[..n], &a_target[..n]);
+    let (decays, u_out) = (&decays[..n], &mut u_out[..n]);
+    let mut i = 0;
+    while i + 4 <= n {
+        if !invert4(c1, c2, i, a0, a_target, tau, decays, u_out) {
+            for j in i..i + 4 {
+                u_out[j] =
+                    super::invert_activation_with(&consts[j], a0[j], a_target[j], tau, decays[j]);
+            }
+        }
+        i += 4;
+    }
+    i
+}
+
 /// [`super::invert_activations`] for muscles `i..i + 4`: the safeguarded Newton of
 /// [`super::invert_activation_with`] in lockstep, each lane updated only while its own solve
 /// runs, so every lane ends after the iterations and with the bits the scalar solve gives.
@@ -518,6 +554,7 @@ pub(super) unsafe fn planned4(
 /// # Safety
 /// The CPU must have AVX2 ([`available`]) and every slice must hold index `i + 3`.
 #[target_feature(enable = "avx2")]
+#[inline]
 #[allow(clippy::too_many_arguments)]
 pub(super) unsafe fn invert4(
     c1: &[f64],
