@@ -112,6 +112,13 @@ pub(crate) fn check_series(input: &str, values: &[f64], needed: usize) -> Result
             got: values.len(),
         });
     }
+    // A branch-free pass over blocks first (it vectorises); the position only on failure.
+    let finite = values
+        .chunks(16)
+        .all(|c| c.iter().fold(true, |ok, v| ok & v.is_finite()));
+    if finite {
+        return Ok(());
+    }
     if let Some(index) = values.iter().position(|v| !v.is_finite()) {
         return Err(AnalysisError::NonFinite {
             input: input.to_string(),

@@ -37,20 +37,34 @@ fn scale(a: f64, k: i32) -> Option<f64> {
     }
 }
 
+/// Powers of ten as integers, for [`sci_digits`]'s digit counts.
+const POW10_INT: [i64; 10] = [
+    1,
+    10,
+    100,
+    1_000,
+    10_000,
+    100_000,
+    1_000_000,
+    10_000_000,
+    100_000_000,
+    1_000_000_000,
+];
+
 /// The integer nearest to `m` (>= 0, < 1e9) unless `m` is within [`TIE_MARGIN`] of a tie.
-/// (Truncation by conversion: `floor` and `round` are library calls on baseline x86-64.)
+/// (Truncation by conversion: `floor` and `round` are library calls on baseline x86-64; and
+/// signed conversions, one instruction each there, where unsigned ones take several.)
 #[inline]
-fn round_clear_of_tie(m: f64) -> Option<u64> {
-    // (Also refuses NaN.)
+fn round_clear_of_tie(m: f64) -> Option<i64> {
     if m.is_nan() || m >= 1e9 {
         return None;
     }
-    let t = m as u64; // m >= 0: its floor
+    let t = m as i64; // 0 <= m < 1e9: its floor
     let f = m - t as f64; // exact
     if (f - 0.5).abs() < TIE_MARGIN {
         return None;
     }
-    Some(t + u64::from(f > 0.5))
+    Some(t + i64::from(f > 0.5))
 }
 
 /// Writes the decimal digits of `n` (< 10^9) right-aligned to `buf[..end]`, zero-padded to
@@ -84,20 +98,19 @@ fn sci_digits(v: f64, prec: usize) -> Option<(u64, i32)> {
     // floor(e2 * log10(2)) is floor(log10(a)) or one less.
     let e2 = ((a.to_bits() >> 52) as i32) - 1023;
     let mut e10 = (e2 * 78913) >> 18;
-    let lo = POW10[keep as usize - 1];
-    let hi = POW10[keep as usize];
     let mut m = scale(a, keep - 1 - e10)?;
-    if m >= hi {
+    if m >= POW10[keep as usize] {
         e10 += 1;
         m = scale(a, keep - 1 - e10)?;
     }
+    let (lo, hi) = (POW10_INT[keep as usize - 1], POW10_INT[keep as usize]);
     let mut n = round_clear_of_tie(m)?;
-    if n as f64 == hi {
+    if n == hi {
         // 9.99..95 and up round to 10.0..0: one decade up.
-        n = lo as u64;
+        n = lo;
         e10 += 1;
     }
-    ((n as f64) >= lo && (n as f64) < hi).then_some((n, e10))
+    (n >= lo && n < hi).then_some((n as u64, e10))
 }
 
 /// "00" to "99".
@@ -107,21 +120,24 @@ const PAIRS: &[u8; 200] = b"0001020304050607080910111213141516171819\
 6061626364656667686970717273747576777879\
 8081828384858687888990919293949596979899";
 
-/// The 8 digits of `n` < 10^8, zero-padded.
+/// The 8 digits of `n` < 10^8, zero-padded, as ASCII in one word (the first digit in the
+/// lowest byte), worked out in its lanes at once: the two halves of 4 digits in 32-bit
+/// lanes, split into hundreds and the rest (`x * 10486 >> 20` is `x / 100` for `x` < 10^4),
+/// those in 16-bit lanes into tens and units (`x * 103 >> 10` is `x / 10` for `x` < 100);
+/// no lane overflows into the next.
 #[inline]
-fn eight_digits(n: u64) -> [u8; 8] {
-    let (hi, lo) = ((n / 10_000) as usize, (n % 10_000) as usize);
-    let mut d = [0u8; 8];
-    for (k, q) in [hi / 100, hi % 100, lo / 100, lo % 100]
-        .into_iter()
-        .enumerate()
-    {
-        d[2 * k..2 * k + 2].copy_from_slice(&PAIRS[2 * q..2 * q + 2]);
-    }
-    d
+fn eight_digits(n: u32) -> u64 {
+    let (hi, lo) = (n / 10_000, n % 10_000);
+    let x = u64::from(hi) | (u64::from(lo) << 32);
+    let h = ((x * 10_486) >> 20) & 0x0000_007F_0000_007F;
+    let x = h | ((x - 100 * h) << 16);
+    let t = ((x * 103) >> 10) & 0x000F_000F_000F_000F;
+    let x = t | ((x - 10 * t) << 8);
+    x + 0x3030_3030_3030_3030
 }
 
 /// Appends `v` exactly as `format!("{v:.prec$e}")` prints it.
+#[inline]
 pub(crate) fn push_sci(out: &mut Vec<u8>, v: f64, prec: usize) {
     // The traces' precision gets its own copy of the digit search, with constant bounds.
     let digits = if prec == 7 {
@@ -140,14 +156,15 @@ pub(crate) fn push_sci(out: &mut Vec<u8>, v: f64, prec: usize) {
     let mut buf = [0u8; 16];
     let mut len = usize::from(v.is_sign_negative());
     buf[0] = b'-';
-    let mut d = [0u8; 9];
     if prec == 7 {
-        d[..8].copy_from_slice(&eight_digits(n));
+        // (n < 10^8 here.)
+        let d = eight_digits(n as u32).to_le_bytes();
         buf[len] = d[0];
         buf[len + 1] = b'.';
         buf[len + 2..len + 9].copy_from_slice(&d[1..8]);
         len += 9;
     } else {
+        let mut d = [0u8; 9];
         digits_before(&mut d, prec + 1, n, prec + 1);
         buf[len] = d[0];
         len += 1;
@@ -183,6 +200,7 @@ pub(crate) fn push_fixed(out: &mut Vec<u8>, v: f64, prec: usize) {
             .then(|| scale(v.abs(), prec as i32))
             .flatten()
             .and_then(round_clear_of_tie)
+            .map(|n| n as u64)
     };
     let Some(n) = n else {
         return std_fallback(out, format_args!("{v:.prec$}"));
@@ -258,6 +276,25 @@ mod tests {
     }
 
     #[test]
+    fn eight_digits_match_std() {
+        // The lanes are independent: every half against a few of the other, then at random.
+        let check = |n: u32| {
+            let d = eight_digits(n).to_le_bytes();
+            assert_eq!(std::str::from_utf8(&d).unwrap(), format!("{n:08}"), "{n}");
+        };
+        for x in 0..10_000u32 {
+            for y in [0, 1, 9, 10, 99, 100, 999, 1000, 5555, 9999] {
+                check(x * 10_000 + y);
+                check(y * 10_000 + x);
+            }
+        }
+        let mut rng = Rng::new(3);
+        for _ in 0..100_000 {
+            check((rng.next_u64() % 100_000_000) as u32);
+        }
+    }
+
+    #[test]
     fn the_fast_path_is_taken_for_trace_values() {
         // Not a fallback in disguise: ordinary values are formatted by the fast path.
         for v in [1.3066489231, -0.35, 6.0238727e-3, 9.81, 1234.5678] {
@@ -284,6 +321,11 @@ mod tests {
             0.56,
             9.99999995,
             9.999999949999,
+            0.999_999_95,
+            0.999_999_949_999,
+            -9.999_999_5e-10,
+            1e-300,
+            2.225_073_858_507_201e-308,
             99999999.5,
             0.0005,
             0.0015,

@@ -270,10 +270,9 @@ pub fn planned_path() -> Result<PathIndex, String> {
 }
 
 /// The columns of a trace that the metrics and the signature read, taken in one pass over
-/// its rows into one buffer (column-major: the time, then [`Columns::NAMES`]).
+/// its rows (the time, then [`Columns::NAMES`]).
 struct Columns {
-    rows: usize,
-    flat: Vec<f64>,
+    cols: [Vec<f64>; 12],
 }
 
 impl Columns {
@@ -302,25 +301,37 @@ impl Columns {
                 .ok_or_else(|| format!("the trace has no column '{name}'"))?;
         }
         let n = trace.len();
-        let mut flat = vec![0.0; at.len() * n];
-        for i in 0..n {
-            let row = trace.row(i);
-            // (Indexing the filled buffer, not pushing to twelve vectors: a third of the cost.)
-            for (k, &j) in at.iter().enumerate() {
-                flat[k * n + i] = row[j];
+        let mut cols: [Vec<f64>; 12] = std::array::from_fn(|_| Vec::with_capacity(n));
+        // Rows are transposed a block at a time through a small buffer on the stack, whose
+        // columns are then appended whole: no zero-filled buffer and no capacity check per
+        // value (a pass per column through `Recording::column` costs a quarter more).
+        const BLOCK: usize = 64;
+        let mut block = [[0.0f64; BLOCK]; 12];
+        let mut start = 0;
+        while start < n {
+            let m = BLOCK.min(n - start);
+            for r in 0..m {
+                let row = trace.row(start + r);
+                for (col, &j) in block.iter_mut().zip(&at) {
+                    col[r] = row[j];
+                }
             }
+            for (c, col) in cols.iter_mut().zip(&block) {
+                c.extend_from_slice(&col[..m]);
+            }
+            start += m;
         }
-        Ok(Columns { rows: n, flat })
+        Ok(Columns { cols })
     }
 
     /// The time (s).
     fn time(&self) -> &[f64] {
-        &self.flat[..self.rows]
+        &self.cols[0]
     }
 
     /// The columns of [`Columns::NAMES`], in its order.
     fn v(&self) -> [&[f64]; 11] {
-        std::array::from_fn(|k| &self.flat[(k + 1) * self.rows..(k + 2) * self.rows])
+        std::array::from_fn(|k| self.cols[k + 1].as_slice())
     }
 }
 
@@ -415,15 +426,16 @@ pub fn signature(trace: &Recording) -> Result<Signature, String> {
 
 fn signature_of(c: &Columns) -> Signature {
     let [tx, ty, hx, _, hvx, hvy, _, _, _, _, elbow_v] = c.v();
-    let tvy = target_vy(ty);
     let cx = setup::ELLIPSE_CENTRE[0];
     let (mut hin, mut tin, mut hout, mut tout) = (0.0, 0.0, 0.0, 0.0);
-    for i in 0..tx.len() {
+    let n = tx.len().min(ty.len()).min(hx.len());
+    for i in 0..n {
         let (h, t) = ((hx[i] - cx).abs(), (tx[i] - cx).abs());
-        if tvy[i] < 0.0 {
+        let tvy = target_vy(ty, i);
+        if tvy < 0.0 {
             hin += h;
             tin += t;
-        } else if tvy[i] > 0.0 {
+        } else if tvy > 0.0 {
             hout += h;
             tout += t;
         }
@@ -460,14 +472,9 @@ fn signature_of(c: &Columns) -> Signature {
     }
 }
 
-fn target_vy(ty: &[f64]) -> Vec<f64> {
+fn target_vy(ty: &[f64], i: usize) -> f64 {
     // The target's velocity is not recorded; differentiate its position (central
-    // differences; only the sign is used).
-    let n = ty.len();
-    (0..n)
-        .map(|i| {
-            let (a, b) = (i.saturating_sub(1), (i + 1).min(n - 1));
-            ty[b] - ty[a]
-        })
-        .collect()
+    // differences, one-sided at the ends; only the sign is used).
+    let (a, b) = (i.saturating_sub(1), (i + 1).min(ty.len() - 1));
+    ty[b] - ty[a]
 }

@@ -173,6 +173,8 @@ pub struct PathIndex {
     groups: Vec<Group>,
     /// The hinted search's bounds (see [`Local`]); `None` for paths too short for them.
     local: Option<Local>,
+    /// The segments in index order, for the walk.
+    spans: Vec<Span>,
 }
 
 /// What the hinted search needs beside the grid ([`PathIndex::nearest_local`]): the segments
@@ -184,19 +186,43 @@ pub struct PathIndex {
 ///   `ahead[k] - (p - a_k) . u_k` (`(p - a_k) . u_k - behind[k]`); for `w` in [`NEAR`];
 /// - segments in runs ([`LEAF`] by index) more than [`FAR_LEAVES`] runs away lie at least
 ///   `clearance[k / LEAF]` from segment `k`'s run.
+///
+/// First of all, [`Local::windows`] bound segments `k + 2 ..= k + FAR` (and
+/// `k - FAR ..= k - 2`) in runs ([`WINDOWS`]), each by a box in segment `k`'s frame (along
+/// `u_k` and across it): where the point is clear of every box only segments `k - 1 ..= k + 1`
+/// are checked.
 #[derive(Debug, Clone)]
 struct Local {
     segs: Vec<Seg>,
     unit: Vec<[f64; 2]>,
+    /// `[k]`: the boxes of segment `k`'s windows, ahead ([`WINDOWS`] order) then behind.
+    windows: Vec<[Window; 2 * WINDOWS.len()]>,
+    /// Every vertex lies within 1 km of the origin (in each coordinate).
+    small: bool,
     /// `[w-index][k]`.
     ahead: [Vec<f64>; 2],
     behind: [Vec<f64>; 2],
     clearance: Vec<f64>,
 }
 
-/// Index distances within which the hinted search checks every segment: first the smaller,
-/// then, when its bound does not hold, the larger.
+/// Index distances within which the hinted search checks every segment when the boxes of
+/// [`WINDOWS`] do not settle it: first the smaller, then, when its bound does not hold, the
+/// larger.
 const NEAR: [usize; 2] = [3, 8];
+/// Index offsets from segment `k` of the runs of segments bounded by one box each (ahead;
+/// mirrored behind); together `2 ..= FAR`. Short runs near `k`, where the path is close,
+/// keep their boxes tight.
+const WINDOWS: [(usize, usize); 2] = [(2, 4), (5, FAR)];
+
+/// A box in segment `k`'s frame holding a run of segments: every point `x` of them has
+/// `(x - a_k) . u_k >= along` (ahead; `<= along` behind) and `(x - a_k) x u_k` (across,
+/// `u_k` turned a quarter left) in `across_lo ..= across_hi`.
+#[derive(Debug, Clone, Copy)]
+struct Window {
+    along: f64,
+    across_lo: f64,
+    across_hi: f64,
+}
 /// Segments per run for the clearance bound.
 const LEAF: usize = 4;
 /// Runs on either side that the clearance bound leaves out.
@@ -257,6 +283,40 @@ impl Seg {
         let q = [g.a[0] + t * g.d[0], g.a[1] + t * g.d[1]];
         let (ex, ey) = (p[0] - q[0], p[1] - q[1]);
         (ex * ex + ey * ey, q, t)
+    }
+}
+
+/// Segment `a`, `a + d` with `len2 = |d|^2`: the walk's [`point_segment`] without
+/// recomputing `d` and `len2` (the same operations, so the same bits).
+#[derive(Debug, Clone, Copy)]
+struct Span {
+    a: [f64; 2],
+    d: [f64; 2],
+    len2: f64,
+}
+
+impl Span {
+    fn of(a: [f64; 2], b: [f64; 2]) -> Span {
+        let d = [b[0] - a[0], b[1] - a[1]];
+        Span {
+            a,
+            d,
+            len2: d[0] * d[0] + d[1] * d[1],
+        }
+    }
+
+    /// [`point_segment`]`(p, a, a + d)`: squared distance, `t` and the nearest point.
+    #[inline]
+    fn d2(&self, p: [f64; 2]) -> (f64, f64, [f64; 2]) {
+        let (a, d) = (self.a, self.d);
+        let t = if self.len2 > 0.0 {
+            (((p[0] - a[0]) * d[0] + (p[1] - a[1]) * d[1]) / self.len2).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        let q = [a[0] + t * d[0], a[1] + t * d[1]];
+        let (ex, ey) = (p[0] - q[0], p[1] - q[1]);
+        (ex * ex + ey * ey, t, q)
     }
 }
 
@@ -342,6 +402,60 @@ impl Local {
             ahead[0][k] = safe_lo(a1.min(lowest(ki + n0 + 1, ki + n1)));
             behind[0][k] = safe_hi(b1.max(highest(ki - n1, ki - n0 - 1)));
         }
+        // The boxes of the windows: the extreme coordinates of their vertices in segment k's
+        // frame (segments are convex), widened by the slack. An empty window (past an open
+        // path's end) gets an empty box, infinitely far.
+        let windows = (0..n)
+            .map(|k| {
+                let (a, u) = (segs[k].a, unit[k]);
+                let frame = |i: isize| {
+                    let x = vertex(i);
+                    let (dx, dy) = (x[0] - a[0], x[1] - a[1]);
+                    (dx * u[0] + dy * u[1], dy * u[0] - dx * u[1])
+                };
+                let window = |j0: isize, j1: isize, ahead: bool| {
+                    let mut w = Window {
+                        along: if ahead {
+                            f64::INFINITY
+                        } else {
+                            f64::NEG_INFINITY
+                        },
+                        across_lo: f64::INFINITY,
+                        across_hi: f64::NEG_INFINITY,
+                    };
+                    if let Some((i0, i1)) = span(j0, j1) {
+                        for i in i0..=i1 {
+                            let (al, ac) = frame(i);
+                            w.along = if ahead {
+                                w.along.min(al)
+                            } else {
+                                w.along.max(al)
+                            };
+                            w.across_lo = w.across_lo.min(ac);
+                            w.across_hi = w.across_hi.max(ac);
+                        }
+                        w.along = if ahead {
+                            safe_lo(w.along)
+                        } else {
+                            safe_hi(w.along)
+                        };
+                        w.across_lo = safe_lo(w.across_lo);
+                        w.across_hi = safe_hi(w.across_hi);
+                    }
+                    w
+                };
+                let ki = k as isize;
+                std::array::from_fn(|i| {
+                    let (d0, d1) = WINDOWS[i % WINDOWS.len()];
+                    let (d0, d1) = (d0 as isize, d1 as isize);
+                    if i < WINDOWS.len() {
+                        window(ki + d0, ki + d1, true)
+                    } else {
+                        window(ki - d1, ki - d0, false)
+                    }
+                })
+            })
+            .collect();
         let ends = |j: usize| {
             let (a, b) = path.segment(j);
             [a, b]
@@ -391,9 +505,12 @@ impl Local {
             }
         }
         let clearance = clearance.into_iter().map(safe_lo).collect();
+        let small = v.iter().all(|x| x[0].abs() < 1e3 && x[1].abs() < 1e3);
         Some(Local {
             segs,
             unit,
+            windows,
+            small,
             ahead,
             behind,
             clearance,
@@ -517,7 +634,14 @@ impl PathIndex {
         }
         group_start.push(groups.len() as u32);
         let local = Local::new(&path, segs);
+        let spans = (0..nseg)
+            .map(|i| {
+                let (a, b) = path.segment(i);
+                Span::of(a, b)
+            })
+            .collect();
         Self {
+            spans,
             path,
             origin: lo,
             cell,
@@ -570,7 +694,7 @@ impl PathIndex {
     /// segment that could be nearer than the walk's is checked here.
     fn nearest_local(&self, p: [f64; 2], hint: usize) -> Option<Nearest> {
         let local = self.local.as_ref()?;
-        let (walk_d2, walk) = self.walk(p, hint);
+        let (walk_d2, walk, beside) = self.walk_with_neighbours(p, hint);
         let k = walk.segment;
         // No segment beyond `reach` can be nearer than the walk's (rounding included).
         let reach = reach_of(walk_d2);
@@ -579,29 +703,67 @@ impl PathIndex {
             return None;
         }
         let (a, u) = (local.segs[k].a, local.unit[k]);
-        let along = (p[0] - a[0]) * u[0] + (p[1] - a[1]) * u[1];
-        let w = (0..NEAR.len())
-            .find(|&i| local.ahead[i][k] - along > reach && along - local.behind[i][k] > reach)?;
+        let (dx, dy) = (p[0] - a[0], p[1] - a[1]);
+        let along = dx * u[0] + dy * u[1];
+        let across = dy * u[0] - dx * u[1];
+        // Every window's box farther than `reach` (a NaN fails).
+        let reach2 = reach * reach;
+        let (ahead, behind) = local.windows[k].split_at(WINDOWS.len());
+        // (Plain comparisons, not f64::max: a NaN point also makes `reach2` NaN, which
+        // fails the test whatever the gaps.)
+        let positive = |x: f64| if x > 0.0 { x } else { 0.0 };
+        let clear = |w: &Window, gap_along: f64| {
+            let (below, above) = (w.across_lo - across, across - w.across_hi);
+            let gap_across = positive(if below > above { below } else { above });
+            let gap_along = positive(gap_along);
+            gap_along * gap_along + gap_across * gap_across > reach2
+        };
+        let boxed = ahead.iter().all(|w| clear(w, w.along - along))
+            && behind.iter().all(|w| clear(w, along - w.along));
+        let near = if boxed {
+            1
+        } else {
+            let w = (0..NEAR.len()).find(|&i| {
+                local.ahead[i][k] - along > reach && along - local.behind[i][k] > reach
+            })?;
+            NEAR[w]
+        };
         let n = local.segs.len();
-        let near = NEAR[w];
-        let (mut best_d2, mut best, mut ties) = (walk_d2, walk, 0usize);
-        let mut visit = |j: usize, g: &Seg| {
+        let mut state = (walk_d2, walk, 0usize);
+        // (A function, not a closure: inlined at each call.)
+        #[inline(always)]
+        fn visit(p: [f64; 2], j: usize, g: &Seg, state: &mut (f64, Nearest, usize)) {
+            let (best_d2, best, ties) = state;
             let (d2, q, t) = g.d2(p);
-            if d2 < best_d2 {
-                (best_d2, ties) = (d2, 0);
-                best = Nearest {
+            if d2 < *best_d2 {
+                (*best_d2, *ties) = (d2, 0);
+                *best = Nearest {
                     distance: 0.0,
                     point: q,
                     segment: j,
                     t,
                 };
-            } else if d2 == best_d2 && j != best.segment {
-                ties += 1;
+            } else if d2 == *best_d2 && j != best.segment {
+                *ties += 1;
             }
-        };
-        if k >= near && k + near < n {
+        }
+        if near == 1 && k >= 1 && k + 1 < n && local.small && reach2 < 1e6 {
+            // The walk's neighbours whose distance, as the walk computed it, already exceeds
+            // `reach` cannot be nearer (or as near) by the grid's arithmetic: the two differ
+            // by rounding only, orders of magnitude below the nanometre in `reach` for a path
+            // and a point within a kilometre of the origin.
+            let segs = &local.segs;
+            let farther = |d2: f64| d2 > reach2;
+            if !farther(beside[0]) {
+                visit(p, k - 1, &segs[k - 1], &mut state);
+            }
+            visit(p, k, &segs[k], &mut state);
+            if !farther(beside[1]) {
+                visit(p, k + 1, &segs[k + 1], &mut state);
+            }
+        } else if k >= near && k + near < n {
             for (g, j) in local.segs[k - near..=k + near].iter().zip(k - near..) {
-                visit(j, g);
+                visit(p, j, g, &mut state);
             }
         } else {
             // Near an end: a closed path wraps; an open one has nothing past its ends.
@@ -613,9 +775,10 @@ impl PathIndex {
                     (true, _) => j,
                     (_, true) => j - 2 * n,
                 };
-                visit(j, &local.segs[j]);
+                visit(p, j, &local.segs[j], &mut state);
             }
         }
+        let (best_d2, mut best, ties) = state;
         if ties > 0 && best_d2 < walk_d2 {
             return None;
         }
@@ -623,55 +786,82 @@ impl PathIndex {
         Some(best)
     }
 
-    /// Squared distance to segment `i` and the nearest point on it.
-    #[inline]
-    fn seg_d2(&self, p: [f64; 2], i: usize) -> (f64, Nearest) {
-        let (a, b) = self.path.segment(i);
-        let (d2, t, q) = point_segment(p, a, b);
-        (
-            d2,
-            Nearest {
-                distance: 0.0,
-                point: q,
-                segment: i,
-                t,
-            },
-        )
+    /// Walks from segment `start` towards smaller distances (both directions, wrapping on a
+    /// closed path) and returns the local minimum found: its squared distance and nearest
+    /// point, by [`point_segment`]'s arithmetic (of the precomputed [`Span`]s).
+    fn walk(&self, p: [f64; 2], start: usize) -> (f64, Nearest) {
+        let (d2, nearest, _) = self.walk_with_neighbours(p, start);
+        (d2, nearest)
     }
 
-    /// Walks from segment `start` towards smaller distances (both directions, wrapping on a
-    /// closed path) and returns the local minimum found.
-    fn walk(&self, p: [f64; 2], start: usize) -> (f64, Nearest) {
-        let nseg = self.path.segment_count();
+    /// [`PathIndex::walk`], also returning the squared distances (the walk's arithmetic) of
+    /// the segments before and after the one found, where the walk computed them, else
+    /// `-inf`.
+    #[inline]
+    fn walk_with_neighbours(&self, p: [f64; 2], start: usize) -> (f64, Nearest, [f64; 2]) {
+        let spans = &self.spans;
+        let nseg = spans.len();
+        let closed = self.path.is_closed();
         let start = start.min(nseg - 1);
-        let mut best = self.seg_d2(p, start);
-        for dir in [1usize, nseg - 1] {
-            let mut i = start;
-            for _ in 0..nseg.min(64) {
-                // (i + dir) % nseg without a division.
-                let j = if dir == 1 {
-                    if i + 1 == nseg {
-                        0
-                    } else {
-                        i + 1
-                    }
-                } else if i == 0 {
-                    nseg - 1
-                } else {
-                    i - 1
-                };
-                if !self.path.is_closed() && ((dir == 1 && j == 0) || (dir != 1 && i == 0)) {
+        let (mut best_d2, mut best_t, mut best_q) = spans[start].d2(p);
+        let mut best_j = start;
+        let start_d2 = best_d2;
+        let (mut before, mut after) = (f64::NEG_INFINITY, f64::NEG_INFINITY);
+        let steps = nseg.min(64);
+        // Forward, then backward from `start` again (against the best so far).
+        let mut i = start;
+        for _ in 0..steps {
+            let j = if i + 1 == nseg {
+                if !closed {
                     break;
                 }
-                let cand = self.seg_d2(p, j);
-                if cand.0 >= best.0 {
-                    break;
-                }
-                best = cand;
-                i = j;
+                0
+            } else {
+                i + 1
+            };
+            let (d2, t, q) = spans[j].d2(p);
+            if d2 >= best_d2 {
+                after = d2;
+                break;
             }
+            (before, after) = (best_d2, f64::NEG_INFINITY);
+            (best_d2, best_t, best_q, best_j) = (d2, t, q, j);
+            i = j;
         }
-        best
+        // (Two segments: the walk has always gone forward twice, the second time finding
+        // nothing; an open path's second segment does not look back at its first.)
+        let steps = if nseg == 2 { 0 } else { steps };
+        let (mut i, mut i_d2) = (start, start_d2);
+        for _ in 0..steps {
+            let j = if i == 0 {
+                if !closed {
+                    break;
+                }
+                nseg - 1
+            } else {
+                i - 1
+            };
+            let (d2, t, q) = spans[j].d2(p);
+            if d2 >= best_d2 {
+                if i == best_j {
+                    before = d2;
+                }
+                break;
+            }
+            (before, after) = (f64::NEG_INFINITY, i_d2);
+            (best_d2, best_t, best_q, best_j) = (d2, t, q, j);
+            (i, i_d2) = (j, d2);
+        }
+        (
+            best_d2,
+            Nearest {
+                distance: 0.0,
+                point: best_q,
+                segment: best_j,
+                t: best_t,
+            },
+            [before, after],
+        )
     }
 
     fn nearest_from(&self, p: [f64; 2], hint: Option<usize>) -> Nearest {
@@ -797,5 +987,133 @@ impl PathIndex {
                 reach = reach_of(*best_d2);
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Segment `j`'s points at fractions 0, 0.25, .., 1 in segment `k`'s frame.
+    fn in_frame(local: &Local, path: &Polyline, k: usize, j: usize) -> Vec<(f64, f64)> {
+        let (a, u) = (local.segs[k].a, local.unit[k]);
+        let (s0, s1) = path.segment(j);
+        (0..=4)
+            .map(|i| {
+                let f = i as f64 / 4.0;
+                let x = [s0[0] + f * (s1[0] - s0[0]), s0[1] + f * (s1[1] - s0[1])];
+                let (dx, dy) = (x[0] - a[0], x[1] - a[1]);
+                (dx * u[0] + dy * u[1], dy * u[0] - dx * u[1])
+            })
+            .collect()
+    }
+
+    #[test]
+    fn window_boxes_hold_their_segments_and_are_tight() {
+        // A closed ellipse like the experiment's and an open wave (windows cut by its ends).
+        let ellipse = Polyline::from_fn(2000, true, |s| {
+            let th = 2.0 * std::f64::consts::PI * s;
+            [-0.35 + 0.0376 * th.cos(), 0.45 + 0.11 * th.sin()]
+        })
+        .unwrap();
+        let wave = Polyline::from_fn(500, false, |s| [0.3 * s, 0.01 * (20.0 * s).sin()]).unwrap();
+        for path in [ellipse, wave] {
+            let index = PathIndex::new(path.clone());
+            let local = index.local.as_ref().expect("long enough for the bounds");
+            let n = path.segment_count() as isize;
+            for k in 0..n {
+                let boxes = &local.windows[k as usize];
+                for (i, w) in boxes.iter().enumerate() {
+                    let (d0, d1) = WINDOWS[i % WINDOWS.len()];
+                    let ahead = i < WINDOWS.len();
+                    let js: Vec<usize> = (d0..=d1)
+                        .map(|d| {
+                            if ahead {
+                                k + d as isize
+                            } else {
+                                k - d as isize
+                            }
+                        })
+                        .filter_map(|j| {
+                            if path.is_closed() {
+                                Some(j.rem_euclid(n) as usize)
+                            } else {
+                                (0..n).contains(&j).then_some(j as usize)
+                            }
+                        })
+                        .collect();
+                    if js.is_empty() {
+                        assert!(w.along.is_infinite() && w.across_lo > w.across_hi);
+                        continue;
+                    }
+                    let pts: Vec<(f64, f64)> = js
+                        .iter()
+                        .flat_map(|&j| in_frame(local, &path, k as usize, j))
+                        .collect();
+                    for &(al, ac) in &pts {
+                        assert!(if ahead { al >= w.along } else { al <= w.along });
+                        assert!(w.across_lo <= ac && ac <= w.across_hi, "k {k} box {i}");
+                    }
+                    // Tight: within a nanometre of the extreme vertices.
+                    let along = if ahead {
+                        pts.iter().map(|p| p.0).fold(f64::INFINITY, f64::min)
+                    } else {
+                        pts.iter().map(|p| p.0).fold(f64::NEG_INFINITY, f64::max)
+                    };
+                    let lo = pts.iter().map(|p| p.1).fold(f64::INFINITY, f64::min);
+                    let hi = pts.iter().map(|p| p.1).fold(f64::NEG_INFINITY, f64::max);
+                    assert!((w.along - along).abs() < 1e-9, "k {k} box {i}");
+                    assert!((w.across_lo - lo).abs() < 1e-9 && (w.across_hi - hi).abs() < 1e-9);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn most_hand_like_samples_are_settled_by_the_boxes() {
+        // Samples a fraction of a millimetre off the experiment's ellipse (as the hand runs),
+        // walking on from the previous answer: the boxes settle nearly all of them with the
+        // three segments around the walk's; a box that did not hold its run would be caught
+        // by the grid comparison in tests/metrics.rs, this checks that the tier is taken.
+        let path = Polyline::from_fn(2000, true, |s| {
+            let th = 2.0 * std::f64::consts::PI * s;
+            [-0.35 + 0.0376 * th.cos(), 0.45 + 0.11 * th.sin()]
+        })
+        .unwrap();
+        let index = PathIndex::new(path.clone());
+        let local = index.local.as_ref().unwrap();
+        let v = path.vertices();
+        let (mut hint, mut boxed) = (0, 0);
+        let total = 10_000;
+        for i in 0..total {
+            let s = i as f64 * 0.4 % v.len() as f64;
+            let (j, f) = (s as usize, s.fract());
+            let (p0, p1) = path.segment(j);
+            let (dx, dy) = (p1[0] - p0[0], p1[1] - p0[1]);
+            let len = dx.hypot(dy);
+            let off = 4e-4 * (i as f64 * 0.01).sin();
+            let p = [
+                p0[0] + f * dx - off * dy / len,
+                p0[1] + f * dy + off * dx / len,
+            ];
+            let (d2, walk) = index.walk(p, hint);
+            let k = walk.segment;
+            let reach = reach_of(d2);
+            let (a, u) = (local.segs[k].a, local.unit[k]);
+            let (ex, ey) = (p[0] - a[0], p[1] - a[1]);
+            let (along, across) = (ex * u[0] + ey * u[1], ey * u[0] - ex * u[1]);
+            let dist = |w: &Window, gap: f64| {
+                let gc = (w.across_lo - across).max(across - w.across_hi).max(0.0);
+                gap.max(0.0).hypot(gc)
+            };
+            let (ahead, behind) = local.windows[k].split_at(WINDOWS.len());
+            if ahead.iter().all(|w| dist(w, w.along - along) > reach)
+                && behind.iter().all(|w| dist(w, along - w.along) > reach)
+            {
+                boxed += 1;
+            }
+            hint = index.nearest_with_hint(p, hint).segment;
+        }
+        assert!(boxed * 100 > total * 95, "{boxed} of {total}");
     }
 }
