@@ -569,24 +569,7 @@ impl VirtualArm {
     /// Append the current sample to the histories; the stretch signal's only when `stretch`
     /// (a step writes it from its own loop).
     fn push_histories(&mut self, stretch: bool) {
-        let tg = self.target.ahead(self.t - self.target_time);
-        let (q, qd, f) = (self.q, self.qd, self.f_ext);
-        #[rustfmt::skip]
-        let sample: [f64; H_W] = [
-            q[0], q[1], qd[0], qd[1], // H_Q
-            tg.pos[0], tg.pos[1], tg.vel[0], tg.vel[1], tg.acc[0], tg.acc[1], // H_T
-            f[0], f[1], // H_F
-        ];
-        const _: () = assert!(H_Q == 0 && H_T == 4 && H_F == 10 && H_W == 12);
-        self.sensed.push_slot(self.t)[..H_W].copy_from_slice(&sample);
-        let n_sp = self.model.groups.spastic.len();
-        if n_sp > 0 {
-            let r = self.reflex.push_slot(self.t);
-            for (k, &i) in self.model.groups.spastic.iter().enumerate() {
-                r[k] = self.x[i];
-                r[n_sp + k] = self.vfib[i];
-            }
-        }
+        self.push_sensed();
         // Spindle-like stretch of every muscle against its planned length (healthy reflexes).
         let z = &self.subject.impedance;
         if stretch && (z.reflex_short_gain > 0.0 || z.reflex_long_gain > 0.0) {
@@ -603,6 +586,33 @@ impl VirtualArm {
                 },
                 self.stretch.push_slot(self.t),
             );
+        }
+    }
+
+    /// Append the current sample to the sensed and spastic-reflex histories (every step;
+    /// inlined into it, apart from the stretch signal's loop above).
+    #[inline]
+    fn push_sensed(&mut self) {
+        let tg = self.target.ahead(self.t - self.target_time);
+        let (q, qd, f) = (self.q, self.qd, self.f_ext);
+        #[rustfmt::skip]
+        let sample: [f64; H_W] = [
+            q[0], q[1], qd[0], qd[1], // H_Q
+            tg.pos[0], tg.pos[1], tg.vel[0], tg.vel[1], tg.acc[0], tg.acc[1], // H_T
+            f[0], f[1], // H_F
+        ];
+        const _: () = assert!(H_Q == 0 && H_T == 4 && H_F == 10 && H_W == 12);
+        self.sensed.push_slot(self.t)[..H_W].copy_from_slice(&sample);
+        let spastic = &self.model.groups.spastic[..];
+        let n_sp = spastic.len();
+        if n_sp > 0 {
+            // Slices taken once: the slot's writes cannot alias them.
+            let (x, vfib) = (&self.x[..], &self.vfib[..]);
+            let (rx, rv) = self.reflex.push_slot(self.t).split_at_mut(n_sp);
+            for ((a, b), &i) in rx.iter_mut().zip(rv.iter_mut()).zip(spastic) {
+                *a = x[i];
+                *b = vfib[i];
+            }
         }
     }
 
@@ -853,6 +863,12 @@ impl VirtualArm {
         if h.is_nan() || h <= 0.0 {
             return 0;
         }
+        // One internal step of h itself: the split below gives n = 1 and h / 1 = h whenever
+        // h <= max_step (h / max_step <= 1 then, so its ceiling less 1e-9 is at most 1).
+        if h <= self.max_step {
+            self.internal_step(h);
+            return 1;
+        }
         let n = ((h / self.max_step) - 1e-9).ceil().max(1.0) as usize;
         let hs = h / n as f64;
         for _ in 0..n {
@@ -994,7 +1010,7 @@ impl VirtualArm {
                 std::mem::swap(&mut $self.x, &mut $self.x_new);
                 $self.tau_muscle = tau;
                 $self.t = t_new;
-                $self.push_histories(false);
+                $self.push_sensed();
                 return;
             }};
         }
@@ -1155,7 +1171,7 @@ impl VirtualArm {
         }
         self.tau_muscle = tau_m;
         self.t = t_new;
-        self.push_histories(false);
+        self.push_sensed();
     }
 }
 
