@@ -5,6 +5,7 @@
 //! the shipped model's muscles (`activation_<name>`, `force_<name>`); a replacement model file
 //! must define the same muscles (in any order).
 
+use crate::fast_io::{real_run, RealRun};
 use fmi_export::vars::{all_finite, each_finite, lane_sum};
 use fmi_export::{
     Causality, InstantiateContext, Model, ModelInfo, ModelResult, VarType, Variability, Variable,
@@ -146,9 +147,11 @@ pub struct ArmParams {
     pub relaxed: f64,
 }
 
-/// The inputs of arm.fmu (value references 100-108).
+/// The inputs of arm.fmu (value references 100-108). In declaration order (`repr(C)`), so
+/// that the master's batched set finds an input by its index (see `INPUT_RUN`).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, VariableBlock)]
 #[fmu(causality = "input", variability = "continuous")]
+#[repr(C)]
 pub struct ArmInputs {
     /// Target position x (table frame); starts on the default ellipse's start point, where the hand is placed when nothing is connected
     #[fmu(unit = "m", start = ELLIPSE_START[0])]
@@ -253,9 +256,12 @@ const NEURAL: &[&str] = &[
 ];
 
 /// The joint-level outputs of arm.fmu (value references 200-213), with their
-/// Initialization Mode dependencies (`depends`).
+/// Initialization Mode dependencies (`depends`). In declaration order (`repr(C)`): the step
+/// publishes them here and the master's batched read finds one by its index (see
+/// `JOINT_RUN`).
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize, VariableBlock)]
 #[fmu(causality = "output", variability = "continuous")]
+#[repr(C)]
 pub struct ArmOutputs {
     /// Hand position x (table frame)
     #[fmu(unit = "m", depends = PLACEMENT)]
@@ -445,17 +451,79 @@ pub struct ArmFmu {
     /// rebuilt when a parameter changes, cloned for each recomputation).
     #[serde(skip)]
     built: Option<(ArmParams, VirtualArm)>,
-    /// The output variables were not copied from the arm since its last step: reads of an
-    /// output go to the arm itself (the same values [`ArmFmu::publish`] would copy), so a
-    /// step does not pay for outputs no host reads.
+    /// The muscle outputs were not copied from the arm since its last step: reads of one go
+    /// to the arm itself (the same values [`ArmFmu::publish`] would copy), so a step does
+    /// not pay for 32 outputs no host reads. The joint-level outputs are always in
+    /// `vars.out` (the step publishes them: [`ArmFmu::publish_joints`]).
     #[serde(default)]
-    outputs_live: bool,
+    muscles_live: bool,
 }
 
-/// First value reference of the joint-level outputs (`ArmVars::out`) and of the muscle block
-/// (`ArmVars::muscles`).
-const OUT_VR: u32 = 200;
-const MUSCLE_VR: u32 = 300;
+/// First value reference of the muscle block (`ArmVars::muscles`).
+const MUSCLE_VR: u32 = ArmVars::MUSCLES;
+
+/// The Real inputs (value references 100-108), which the master sets before every step.
+const INPUT_RUN: RealRun<ArmVars, 9> = {
+    use ArmInputs as I;
+    const B: u32 = ArmVars::INPUTS;
+    real_run!(ArmVars, B;
+        B + I::TARGET_X => inputs.target_x;
+        B + I::TARGET_Y => inputs.target_y;
+        B + I::TARGET_VX => inputs.target_vx;
+        B + I::TARGET_VY => inputs.target_vy;
+        B + I::TARGET_AX => inputs.target_ax;
+        B + I::TARGET_AY => inputs.target_ay;
+        B + I::FORCE_X => inputs.force_x;
+        B + I::FORCE_Y => inputs.force_y;
+        B + I::FES => inputs.fes;
+    )
+};
+
+/// The joint-level outputs (value references 200-213), which the step publishes and the
+/// master reads after every step.
+const JOINT_RUN: RealRun<ArmVars, 14> = {
+    use ArmOutputs as O;
+    const B: u32 = ArmVars::OUT;
+    real_run!(ArmVars, B;
+        B + O::HAND_X => out.hand_x;
+        B + O::HAND_Y => out.hand_y;
+        B + O::HAND_VX => out.hand_vx;
+        B + O::HAND_VY => out.hand_vy;
+        B + O::SHOULDER_ANGLE => out.shoulder_angle;
+        B + O::ELBOW_ANGLE => out.elbow_angle;
+        B + O::SHOULDER_VELOCITY => out.shoulder_velocity;
+        B + O::ELBOW_VELOCITY => out.elbow_velocity;
+        B + O::TORQUE_REQUESTED_SHOULDER => out.torque_requested_shoulder;
+        B + O::TORQUE_REQUESTED_ELBOW => out.torque_requested_elbow;
+        B + O::TORQUE_MUSCLE_SHOULDER => out.torque_muscle_shoulder;
+        B + O::TORQUE_MUSCLE_ELBOW => out.torque_muscle_elbow;
+        B + O::SHORTFALL_SHOULDER => out.shortfall_shoulder;
+        B + O::SHORTFALL_ELBOW => out.shortfall_elbow;
+    )
+};
+
+impl ArmOutputs {
+    /// The 14 outputs in value-reference order.
+    #[inline(always)]
+    fn values(&self) -> [f64; 14] {
+        [
+            self.hand_x,
+            self.hand_y,
+            self.hand_vx,
+            self.hand_vy,
+            self.shoulder_angle,
+            self.elbow_angle,
+            self.shoulder_velocity,
+            self.elbow_velocity,
+            self.torque_requested_shoulder,
+            self.torque_requested_elbow,
+            self.torque_muscle_shoulder,
+            self.torque_muscle_elbow,
+            self.shortfall_shoulder,
+            self.shortfall_elbow,
+        ]
+    }
+}
 
 impl ArmParams {
     /// The parameters that take the subject preset at -1 accept -1 or their range's
@@ -673,46 +741,28 @@ impl ArmFmu {
         &self.arm
     }
 
-    /// The output with value reference `vr` as [`ArmFmu::publish`] would copy it from the arm
-    /// now (None: `vr` is not an output).
+    /// The muscle output with value reference `vr` as [`ArmFmu::publish`] would copy it from
+    /// the arm now (None: `vr` is not a muscle output).
     #[inline]
-    fn live_output(&self, vr: u32) -> Option<f64> {
+    fn live_muscle(&self, vr: u32) -> Option<f64> {
+        let m = vr.wrapping_sub(MUSCLE_VR) as usize;
+        let j = *self.order.get(m / 2)?;
         let a = &self.arm;
-        let k = vr.wrapping_sub(OUT_VR);
-        let pair = |p: [f64; 2]| p[(k & 1) as usize];
-        Some(match k {
-            0 | 1 => pair(a.hand()),
-            2 | 3 => pair(a.hand_velocity()),
-            4 | 5 => pair(a.q()),
-            6 | 7 => pair(a.qd()),
-            8 | 9 => pair(a.requested_torque()),
-            10 | 11 => pair(a.muscle_torque()),
-            12 | 13 => pair(a.shortfall()),
-            _ => {
-                let m = vr.wrapping_sub(MUSCLE_VR) as usize;
-                let j = *self.order.get(m / 2)?;
-                if m.is_multiple_of(2) {
-                    a.activations()[j]
-                } else {
-                    a.forces()[j]
-                }
-            }
+        Some(if m.is_multiple_of(2) {
+            a.activations()[j]
+        } else {
+            a.forces()[j]
         })
     }
 
-    /// Whether every output is finite, read from the arm (see [`ArmFmu::live_output`]): one
-    /// pass of additions, whose sum is finite when every value is (a NaN or an infinity
-    /// makes it non-finite); value by value only when it is not (it may also have
-    /// overflowed).
+    /// Whether every output is finite while the muscles are live: the published joint
+    /// outputs and the arm's muscles in one pass of additions, whose sum is finite when every
+    /// value is (a NaN or an infinity makes it non-finite); value by value only when it is
+    /// not (it may also have overflowed).
     #[inline]
     fn live_outputs_finite(&self) -> bool {
+        let joints = lane_sum(&self.vars.out.values());
         let a = &self.arm;
-        // the seven pairs, added lane-wise
-        let add = |p: [f64; 2], q: [f64; 2]| [p[0] + q[0], p[1] + q[1]];
-        let pairs = add(
-            add(add(a.hand(), a.hand_velocity()), add(a.q(), a.qd())),
-            add(add(a.requested_torque(), a.muscle_torque()), a.shortfall()),
-        );
         let (act, force) = (a.activations(), a.forces());
         let muscles = match (<&[f64; 16]>::try_from(act), <&[f64; 16]>::try_from(force)) {
             // the shipped model's 16 muscles, all shown: a fixed-length pass over
@@ -729,50 +779,82 @@ impl ArmFmu {
             _ if self.order.len() == act.len() => lane_sum(act) + lane_sum(force),
             _ => self.order.iter().map(|&j| act[j] + force[j]).sum::<f64>(),
         };
-        let z = (pairs[0] + pairs[1]) + muscles;
-        z.is_finite() || self.live_outputs_each_finite()
+        (joints + muscles).is_finite() || self.live_outputs_each_finite()
     }
 
     /// [`ArmFmu::live_outputs_finite`] value by value.
     #[cold]
     #[inline(never)]
     fn live_outputs_each_finite(&self) -> bool {
-        let a = &self.arm;
-        let pairs = [
-            a.hand(),
-            a.hand_velocity(),
-            a.q(),
-            a.qd(),
-            a.requested_torque(),
-            a.muscle_torque(),
-            a.shortfall(),
-        ];
-        let (act, force) = (a.activations(), a.forces());
-        each_finite(pairs.as_flattened())
+        let (act, force) = (self.arm.activations(), self.arm.forces());
+        each_finite(&self.vars.out.values())
             && self
                 .order
                 .iter()
                 .all(|&j| act[j].is_finite() && force[j].is_finite())
     }
 
-    /// Copies the arm's state into the output variables (one forward-kinematics evaluation
-    /// for the four hand outputs).
-    fn publish(&mut self) {
-        self.outputs_live = false;
+    /// Copies the arm's joint-level state into the joint outputs, with `hand` the arm's
+    /// hand position (m, table frame), which the caller has at hand: after every step, so
+    /// that reads and the output check find them in `vars.out` (one hand velocity for both).
+    #[inline]
+    fn publish_joints(&mut self, hand: [f64; 2]) {
         let a = &self.arm;
         let o = &mut self.vars.out;
-        [o.hand_x, o.hand_y] = a.hand();
+        [o.hand_x, o.hand_y] = hand;
         [o.hand_vx, o.hand_vy] = a.hand_velocity();
         [o.shoulder_angle, o.elbow_angle] = a.q();
         [o.shoulder_velocity, o.elbow_velocity] = a.qd();
         [o.torque_requested_shoulder, o.torque_requested_elbow] = a.requested_torque();
         [o.torque_muscle_shoulder, o.torque_muscle_elbow] = a.muscle_torque();
         [o.shortfall_shoulder, o.shortfall_elbow] = a.shortfall();
+    }
+
+    /// Copies the arm's state into every output variable (one forward-kinematics evaluation
+    /// for the four hand outputs).
+    fn publish(&mut self) {
+        self.muscles_live = false;
+        self.publish_joints(self.arm.hand());
+        let a = &self.arm;
         let m = &mut self.vars.muscles;
         for (k, &j) in self.order.iter().enumerate() {
             m.activation[k] = a.activations()[j];
             m.force[k] = a.forces()[j];
         }
+    }
+
+    /// [`Model::get_reals`] from the `k`-th value on: the live muscles, anything else through
+    /// the block (out of line: the joint outputs' run serves the master's reads).
+    #[inline(never)]
+    fn get_reals_from(&self, vrs: &[u32], out: &mut [f64], k: usize) -> ModelResult<()> {
+        for (&vr, o) in vrs.iter().zip(out.iter_mut()).skip(k) {
+            match self.muscles_live.then(|| self.live_muscle(vr)).flatten() {
+                Some(v) => *o = v,
+                None => fmi_export::vars::get_reals(
+                    &self.vars,
+                    std::slice::from_ref(&vr),
+                    std::slice::from_mut(o),
+                )?,
+            }
+        }
+        Ok(())
+    }
+
+    /// [`Model::set_inputs`] from the `k`-th value on, through the block's table, with the
+    /// hook after every value (out of line: the inputs' run serves the master's sets).
+    #[inline(never)]
+    fn set_inputs_from(&mut self, vrs: &[u32], values: &[f64], mut k: usize) -> usize {
+        let Some(table) = fmi_export::vars::real_table_of(&self.vars) else {
+            return k;
+        };
+        for (&vr, &value) in vrs.iter().zip(values).skip(k) {
+            if !table.set_input(&mut self.vars, vr, value) {
+                return k;
+            }
+            self.after_set();
+            k += 1;
+        }
+        k
     }
 }
 
@@ -804,7 +886,7 @@ impl Model for ArmFmu {
             limbs: [0.0; 2],
             in_init: false,
             built: None,
-            outputs_live: false,
+            muscles_live: false,
         };
         let (arm, order, limbs) = f.build()?;
         f.arm = arm;
@@ -846,14 +928,15 @@ impl Model for ArmFmu {
         if !(hp[0].is_finite() && hp[1].is_finite()) {
             return Err("do_step: the arm state is no longer finite (unstable settings?)".into());
         }
-        // The outputs are read from the arm until the next publish (lazy outputs).
-        self.outputs_live = true;
+        self.publish_joints(hp);
+        // The muscle outputs are read from the arm until the next publish (lazy outputs).
+        self.muscles_live = true;
         Ok(())
     }
 
     fn get_real(&self, vr: u32) -> ModelResult<f64> {
-        if self.outputs_live {
-            if let Some(v) = self.live_output(vr) {
+        if self.muscles_live {
+            if let Some(v) = self.live_muscle(vr) {
                 return Ok(v);
             }
         }
@@ -865,40 +948,38 @@ impl Model for ArmFmu {
         Ok(())
     }
     fn get_reals(&self, vrs: &[u32], out: &mut [f64]) -> ModelResult<()> {
-        if !self.outputs_live {
-            return fmi_export::vars::get_reals(&self.vars, vrs, out);
+        let k = JOINT_RUN.get(&self.vars, vrs, out);
+        if k == vrs.len().min(out.len()) {
+            return Ok(());
         }
-        for (k, (&vr, o)) in vrs.iter().zip(out.iter_mut()).enumerate() {
-            match self.live_output(vr) {
-                Some(v) => *o = v,
-                None => {
-                    fmi_export::vars::get_reals(&self.vars, &vrs[k..=k], std::slice::from_mut(o))?
-                }
-            }
-        }
-        Ok(())
+        self.get_reals_from(vrs, out, k)
     }
-    // get_reals answers the live outputs and, through the block, only its Reals
+    // the run, the live muscles and the block answer only Reals
     const GET_REALS_REFUSES_NON_REALS: bool = true;
     fn set_inputs(&mut self, vrs: &[u32], values: &[f64]) -> usize {
-        // As delegate_variables! does it: the finite values of Real inputs by a plain store
-        // through the flat table, the hook after every one.
-        let Some(table) = fmi_export::vars::real_table_of(&self.vars) else {
-            return 0;
-        };
-        for (k, (&vr, &value)) in vrs.iter().zip(values).enumerate() {
-            if !table.set_input(&mut self.vars, vr, value) {
+        // Outside Initialization Mode a set of an input has no hook: plain stores.
+        if !self.in_init {
+            let k = INPUT_RUN.set(&mut self.vars, vrs, values);
+            if k == vrs.len().min(values.len()) {
                 return k;
             }
-            self.after_set();
+            return self.set_inputs_from(vrs, values, k);
         }
-        vrs.len().min(values.len())
+        self.set_inputs_from(vrs, values, 0)
     }
     fn set_reals(&mut self, vrs: &[u32], values: &[f64]) -> ModelResult<()> {
-        // As delegate_variables! does it: Real inputs by a plain store through the flat
-        // table, anything else as set_real; the hook after every accepted value.
+        // The inputs' run first outside Initialization Mode (no hook there); then Real
+        // inputs by a plain store through the flat table, anything else as set_real does,
+        // with the hook after every accepted value, as set_real runs it.
+        let mut k = 0;
+        if !self.in_init {
+            k = INPUT_RUN.set(&mut self.vars, vrs, values);
+            if k == vrs.len().min(values.len()) {
+                return Ok(());
+            }
+        }
         let table = fmi_export::vars::real_table_of(&self.vars);
-        for (&vr, &value) in vrs.iter().zip(values) {
+        for (&vr, &value) in vrs.iter().zip(values).skip(k) {
             if !table.is_some_and(|t| t.set_input(&mut self.vars, vr, value)) {
                 fmi_export::vars::put_real_slow(&mut self.vars, vr, value)?;
             }
@@ -931,7 +1012,7 @@ impl Model for ArmFmu {
         Ok(())
     }
     fn outputs_finite(&self) -> Option<bool> {
-        if self.outputs_live {
+        if self.muscles_live {
             return Some(self.live_outputs_finite());
         }
         fmi_export::VariableBlock::outputs_finite(&self.vars)
@@ -956,7 +1037,7 @@ mod tests {
         f.enter_initialization(0.0).unwrap();
         f.exit_initialization().unwrap();
         f.do_step(0.0, 1e-3).unwrap();
-        assert!(f.outputs_live);
+        assert!(f.muscles_live);
         let outputs: Vec<u32> = ArmFmu::variables()
             .iter()
             .filter(|v| v.causality == Causality::Output)
@@ -977,6 +1058,9 @@ mod tests {
                     k => act[k - 4] = bad,
                 }
                 g.arm.set_posture(q, qd, &act);
+                // as the step publishes them
+                let hand = g.arm.hand();
+                g.publish_joints(hand);
                 assert_eq!(
                     g.live_outputs_finite(),
                     every_read_finite(&g),
@@ -990,6 +1074,158 @@ mod tests {
             poisoned >= 3 * 4 + act.len(),
             "{poisoned} poisoned states found"
         );
+        // A NaN or an infinity at each position of the published joint outputs, with the
+        // muscles live and with every output published (then also at each muscle position),
+        // is seen by the check and by the read of that output, and no other read changes.
+        let mut published = f.clone();
+        published.publish();
+        for base in [&f, &published] {
+            assert_eq!(base.outputs_finite(), Some(true));
+            let slots = if base.muscles_live {
+                14
+            } else {
+                14 + 2 * act.len()
+            };
+            for k in 0..slots {
+                for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+                    let mut g = base.clone();
+                    let vr = if k < 14 {
+                        let mut v = g.vars.out.values();
+                        v[k] = bad;
+                        set_joint_outputs(&mut g.vars.out, v);
+                        ArmVars::OUT + k as u32
+                    } else {
+                        let m = k - 14;
+                        let mu = &mut g.vars.muscles;
+                        *if m % 2 == 0 {
+                            &mut mu.activation[m / 2]
+                        } else {
+                            &mut mu.force[m / 2]
+                        } = bad;
+                        MUSCLE_VR + m as u32
+                    };
+                    assert_eq!(g.outputs_finite(), Some(false), "{bad} at vr {vr}");
+                    assert!(!every_read_finite(&g));
+                    for &v in &outputs {
+                        let (x, y) = (g.get_real(v).unwrap(), base.get_real(v).unwrap());
+                        if v == vr {
+                            assert_eq!(x.to_bits(), bad.to_bits());
+                        } else {
+                            assert_eq!(x.to_bits(), y.to_bits(), "vr {v} with {bad} at {vr}");
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    /// Writes the 14 joint outputs in value-reference order (the inverse of
+    /// [`ArmOutputs::values`]).
+    fn set_joint_outputs(o: &mut ArmOutputs, v: [f64; 14]) {
+        [o.hand_x, o.hand_y, o.hand_vx, o.hand_vy] = [v[0], v[1], v[2], v[3]];
+        [o.shoulder_angle, o.elbow_angle] = [v[4], v[5]];
+        [o.shoulder_velocity, o.elbow_velocity] = [v[6], v[7]];
+        [o.torque_requested_shoulder, o.torque_requested_elbow] = [v[8], v[9]];
+        [o.torque_muscle_shoulder, o.torque_muscle_elbow] = [v[10], v[11]];
+        [o.shortfall_shoulder, o.shortfall_elbow] = [v[12], v[13]];
+        assert_eq!(o.values().map(f64::to_bits), v.map(f64::to_bits));
+    }
+
+    /// The inputs' run stores what `set_real` one at a time stores, in any order, and stops
+    /// at a NaN or an infinity at any position (that one and the rest unset) or at a
+    /// reference outside the run; in Initialization Mode every value goes through the hook
+    /// (the arm is placed on the new target each time).
+    #[test]
+    fn the_input_run_sets_what_the_plain_path_sets() {
+        let mut m = ArmFmu::instantiate(&InstantiateContext {
+            instance_name: "arm".into(),
+            resources_dir: None,
+        })
+        .unwrap();
+        let reals = |c: Causality| -> Vec<u32> {
+            ArmFmu::variables()
+                .iter()
+                .filter(|v| matches!(v.ty, VarType::Real { .. }) && v.causality == c)
+                .map(|v| v.value_reference)
+                .collect()
+        };
+        // every Real, through the plain path, as bits
+        let snapshot = |m: &ArmFmu| -> Vec<(u32, u64)> {
+            ArmFmu::variables()
+                .iter()
+                .filter(|v| matches!(v.ty, VarType::Real { .. }))
+                .map(|v| {
+                    (
+                        v.value_reference,
+                        m.get_real(v.value_reference).unwrap().to_bits(),
+                    )
+                })
+                .collect()
+        };
+        m.enter_initialization(0.0).unwrap();
+        m.exit_initialization().unwrap();
+        m.do_step(0.0, 1e-3).unwrap();
+        let mut inputs = reals(Causality::Input);
+        assert_eq!(inputs.len(), 9);
+        inputs.reverse();
+        inputs.swap(1, 6);
+        let values: Vec<f64> = (0..9).map(|k| 0.013 * k as f64 - 0.041).collect();
+        let mut plain = m.clone();
+        for (&vr, &v) in inputs.iter().zip(&values) {
+            plain.set_real(vr, v).unwrap();
+        }
+        let mut fast = m.clone();
+        assert_eq!(fast.set_inputs(&inputs, &values), 9);
+        assert_eq!(snapshot(&fast), snapshot(&plain));
+        let mut batch = m.clone();
+        batch.set_reals(&inputs, &values).unwrap();
+        assert_eq!(snapshot(&batch), snapshot(&plain));
+        // stepping from there gives the same outputs
+        plain.do_step(1e-3, 1e-3).unwrap();
+        fast.do_step(1e-3, 1e-3).unwrap();
+        assert_eq!(snapshot(&fast), snapshot(&plain));
+        for bad_at in 0..9 {
+            for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+                let mut vals = values.clone();
+                vals[bad_at] = bad;
+                let mut plain = m.clone();
+                for (&vr, &v) in inputs.iter().zip(&vals).take(bad_at) {
+                    plain.set_real(vr, v).unwrap();
+                }
+                let mut fast = m.clone();
+                assert_eq!(fast.set_inputs(&inputs, &vals), bad_at);
+                assert_eq!(snapshot(&fast), snapshot(&plain), "{bad} at {bad_at}");
+            }
+        }
+        // a parameter in the batch: the run stops there, the parameter is not an input
+        let param = reals(Causality::Parameter)[0];
+        let mut vrs = inputs.clone();
+        vrs.insert(4, param);
+        let mut fast = m.clone();
+        assert_eq!(fast.set_inputs(&vrs, &[0.01; 10]), 4);
+        // in Initialization Mode: the hook places the arm on the new target each time
+        let mut init = ArmFmu::instantiate(&InstantiateContext {
+            instance_name: "arm".into(),
+            resources_dir: None,
+        })
+        .unwrap();
+        init.enter_initialization(0.0).unwrap();
+        let mut plain = init.clone();
+        let target = [
+            ArmFmu::value_reference("target_x").unwrap(),
+            ArmFmu::value_reference("target_y").unwrap(),
+        ];
+        let pos = [ELLIPSE_START[0] + 0.03, ELLIPSE_START[1] - 0.02];
+        for (&vr, &v) in target.iter().zip(&pos) {
+            plain.set_real(vr, v).unwrap();
+        }
+        assert_eq!(init.set_inputs(&target, &pos), 2);
+        assert_eq!(snapshot(&init), snapshot(&plain));
+        init.exit_initialization().unwrap();
+        let hand_x = ArmFmu::value_reference("hand_x").unwrap();
+        let hand_y = ArmFmu::value_reference("hand_y").unwrap();
+        assert!((init.get_real(hand_x).unwrap() - pos[0]).abs() < 1e-9);
+        assert!((init.get_real(hand_y).unwrap() - pos[1]).abs() < 1e-9);
     }
 
     #[test]
@@ -1017,10 +1253,10 @@ mod tests {
             f.set_real(vr("fes"), if k > 20 { 0.3 } else { 0.0 })
                 .unwrap();
             f.do_step(k as f64 * 1e-3, 1e-3).unwrap();
-            assert!(f.outputs_live);
+            assert!(f.muscles_live);
             let mut copied = f.clone();
             copied.publish();
-            assert!(!copied.outputs_live);
+            assert!(!copied.muscles_live);
             assert_eq!(f.outputs_finite(), copied.outputs_finite());
             assert_eq!(f.outputs_finite(), Some(true));
             for &v in &outputs {

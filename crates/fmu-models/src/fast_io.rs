@@ -137,6 +137,7 @@ pub(crate) use real_run;
 
 #[cfg(test)]
 mod tests {
+    use crate::arm::ArmFmu;
     use crate::pulsr::PulsrFmu;
     use crate::trajectory::TrajectoryFmu;
     use fmi_export::{Causality, InstantiateContext, Model, VarType};
@@ -195,6 +196,16 @@ mod tests {
         t.enter_initialization(0.0).unwrap();
         t.do_step(0.0, 0.37).unwrap();
         check_reads(&t);
+        // the arm: joint outputs in the run, muscle outputs live or published
+        let mut a: ArmFmu = instance();
+        a.enter_initialization(0.0).unwrap();
+        check_reads(&a);
+        a.exit_initialization().unwrap();
+        check_reads(&a);
+        for k in 0..20 {
+            a.do_step(k as f64 * 1e-3, 1e-3).unwrap();
+        }
+        check_reads(&a);
     }
 
     /// The inputs' run stores what `set_real` one at a time stores, in any order, and
