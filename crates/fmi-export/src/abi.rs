@@ -86,18 +86,29 @@ unsafe fn call<M: Model>(
     }));
     match r {
         Ok(s) => s,
-        Err(p) => {
-            if let Some(inst) = unsafe { Instance::<M>::from_ptr(c) } {
-                inst.phase = Phase::Fatal;
-                let msg = format!(
-                    "{fname}: the model panicked ({}); this instance is now in the Fatal state",
-                    panic_text(&*p)
-                );
-                let _ = catch_unwind(AssertUnwindSafe(|| inst.log(fmi2Fatal, CAT_ERROR, &msg)));
-            }
-            fmi2Fatal
-        }
+        Err(p) => unsafe { panicked::<M>(c, fname, p) },
     }
+}
+
+/// A panic inside [`call`]: the instance goes to the Fatal state and the panic is logged.
+/// Out of line, with `fname` by value, so that the hot entry points do not keep the name
+/// in their frame for the panic path.
+#[cold]
+#[inline(never)]
+unsafe fn panicked<M: Model>(
+    c: fmi2Component,
+    fname: &'static str,
+    p: Box<dyn std::any::Any + Send>,
+) -> fmi2Status {
+    if let Some(inst) = unsafe { Instance::<M>::from_ptr(c) } {
+        inst.phase = Phase::Fatal;
+        let msg = format!(
+            "{fname}: the model panicked ({}); this instance is now in the Fatal state",
+            panic_text(&*p)
+        );
+        let _ = catch_unwind(AssertUnwindSafe(|| inst.log(fmi2Fatal, CAT_ERROR, &msg)));
+    }
+    fmi2Fatal
 }
 
 #[cold]

@@ -8,9 +8,6 @@ use crate::state::Phase;
 use std::any::TypeId;
 use std::ffi::{c_int, CStr, CString};
 
-/// Tag at the start of every instance, checked before a component pointer is used.
-pub(crate) const INSTANCE_MAGIC: u64 = 0x5055_4c53_5246_4d49; // "PULSRFMI"
-
 /// Log category indices (bit positions), matching [`crate::xml::LOG_CATEGORIES`].
 pub(crate) const CAT_ERROR: u32 = 0;
 pub(crate) const CAT_WARNING: u32 = 1;
@@ -175,7 +172,9 @@ impl VarLookup {
 /// The model type of an instance, as one word: the address of [`type_id_of`] for `M`, which
 /// is a function of its own per type (each returns its type's `TypeId`, so no two have the
 /// same code to be merged). One compare per call instead of a 128-bit `TypeId`'s; it also
-/// tells apart instances of the same model from another copy of the binary.
+/// tells apart instances of the same model from another copy of the binary. It is the
+/// instance's only tag: a word that a foreign object holds by chance no more often than a
+/// 64-bit magic number, and never 0 (what [`Instance::invalidate`] leaves).
 #[inline]
 fn type_tag<M: 'static>() -> usize {
     type_id_of::<M> as fn() -> TypeId as usize
@@ -197,8 +196,8 @@ pub(crate) struct Saved<M> {
 }
 
 pub(crate) struct Instance<M: Model> {
-    magic: u64,
-    /// [`type_tag`] of the model type (in this binary).
+    /// [`type_tag`] of the model type (in this binary), checked before a component pointer
+    /// is used; 0 once freed.
     type_tag: usize,
     pub name: CString,
     pub ctx: InstantiateContext,
@@ -244,7 +243,6 @@ impl<M: Model> Instance<M> {
         model: M,
     ) -> Self {
         Instance {
-            magic: INSTANCE_MAGIC,
             type_tag: type_tag::<M>(),
             name,
             ctx,
@@ -295,8 +293,9 @@ impl<M: Model> Instance<M> {
         self.step_h = f64::NAN;
     }
 
-    /// Reinterpret a component pointer. `None` for NULL or for a pointer that is not an
-    /// instance of this model type (wrong magic or type).
+    /// Reinterpret a component pointer. `None` for NULL, for a misaligned pointer and for a
+    /// pointer that is not a live instance of this model type (its tag is not this type's:
+    /// another model, a foreign object or a freed instance).
     ///
     /// # Safety
     /// `c` must be NULL or point to readable memory of at least an `Instance<M>`'s size that
@@ -307,7 +306,7 @@ impl<M: Model> Instance<M> {
             return None;
         }
         let inst = unsafe { &mut *(c as *mut Instance<M>) };
-        (inst.magic == INSTANCE_MAGIC && inst.type_tag == type_tag::<M>()).then_some(inst)
+        (inst.type_tag == type_tag::<M>()).then_some(inst)
     }
 
     /// The first Real output that is not finite, as "'name' (vr N) = value": the model's
@@ -341,7 +340,7 @@ impl<M: Model> Instance<M> {
     }
 
     pub fn invalidate(&mut self) {
-        self.magic = 0;
+        self.type_tag = 0;
     }
 
     pub fn saved(&self) -> Saved<M> {

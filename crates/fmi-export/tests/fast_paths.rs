@@ -434,8 +434,9 @@ fn remembered_step_checks_give_the_checked_outcomes() {
     g.free_state(st);
 }
 
-/// The component check: NULL, a misaligned pointer and an instance of another
-/// model type are refused before anything is read through them; the instance itself works.
+/// The component check: NULL, a misaligned pointer, an instance of another model type and
+/// foreign objects are refused before anything is read through them (besides the tag); the
+/// instance itself works.
 #[test]
 fn foreign_misaligned_and_null_components_are_refused() {
     let f = Fmu::<Lin>::new("own");
@@ -443,7 +444,18 @@ fn foreign_misaligned_and_null_components_are_refused() {
     let other = Fmu::<Osc>::new("other");
     other.init();
     let misaligned = (f.c as usize + 1) as fmi2Component;
-    for c in [std::ptr::null_mut(), misaligned, other.c] {
+    // foreign objects, aligned and large enough to hold an instance: zeroed (what a freed
+    // instance's tag becomes) and filled with a byte pattern
+    let mut zeroed = vec![0u64; 1 << 13];
+    let mut pattern = vec![0x5a5a_5a5a_5a5a_5a5au64; 1 << 13];
+    let foreign = [zeroed.as_mut_ptr(), pattern.as_mut_ptr()].map(|p| p as fmi2Component);
+    for c in [
+        std::ptr::null_mut(),
+        misaligned,
+        other.c,
+        foreign[0],
+        foreign[1],
+    ] {
         assert_eq!(unsafe { abi::do_step::<Lin>(c, 0.0, 1e-3, 0) }, fmi2Error);
         let (vr, mut v) = (vr("y0"), 0.0);
         assert_eq!(
