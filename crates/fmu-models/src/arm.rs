@@ -917,6 +917,8 @@ impl Model for ArmFmu {
         Some((h / self.arm.max_step).ceil())
     }
 
+    // inlined into the FMI entry point that calls it (one call a step)
+    #[inline]
     fn do_step(&mut self, _t: f64, h: f64) -> ModelResult<()> {
         if !(h > 0.0 && h.is_finite()) {
             return Err(format!("do_step: communication step must be > 0, got {h}"));
@@ -947,6 +949,8 @@ impl Model for ArmFmu {
         self.after_set();
         Ok(())
     }
+    // inlined into the FMI entry point that calls it (one call a step)
+    #[inline]
     fn get_reals(&self, vrs: &[u32], out: &mut [f64]) -> ModelResult<()> {
         let k = JOINT_RUN.get(&self.vars, vrs, out);
         if k == vrs.len().min(out.len()) {
@@ -956,6 +960,8 @@ impl Model for ArmFmu {
     }
     // the run, the live muscles and the block answer only Reals
     const GET_REALS_REFUSES_NON_REALS: bool = true;
+    // inlined into the FMI entry point that calls it (one call a step)
+    #[inline]
     fn set_inputs(&mut self, vrs: &[u32], values: &[f64]) -> usize {
         // Outside Initialization Mode a set of an input has no hook: plain stores.
         if !self.in_init {
@@ -1011,6 +1017,8 @@ impl Model for ArmFmu {
         self.after_set();
         Ok(())
     }
+    // inlined into the FMI entry point that calls it (one call a step)
+    #[inline]
     fn outputs_finite(&self) -> Option<bool> {
         if self.muscles_live {
             return Some(self.live_outputs_finite());
