@@ -591,7 +591,7 @@ impl VirtualArm {
 
     /// Append the current sample to the sensed and spastic-reflex histories (every step;
     /// inlined into it, apart from the stretch signal's loop above).
-    #[inline]
+    #[inline(always)]
     fn push_sensed(&mut self) {
         let tg = self.target.ahead(self.t - self.target_time);
         let (q, qd, f) = (self.q, self.qd, self.f_ext);
@@ -629,9 +629,9 @@ impl VirtualArm {
     /// (eq 6) with delayed feedback and the internal load model, static optimisation, synergy,
     /// noise, excitations by inverting activation dynamics.
     fn control_tick(&mut self) {
-        let c = self.subject.controller;
-        let sk = self.model.skeleton;
-        let hand = [Marker::hand(&sk)];
+        let c = &self.subject.controller;
+        let sk = &self.model.skeleton;
+        let hand = [Marker::hand(sk)];
         // 1. Feed-forward: the target `activation_lead` ahead, by weighted IK (hand marker).
         let tg = self
             .target
@@ -794,7 +794,7 @@ impl VirtualArm {
         // 4. Impairment of the neural command: abnormal synergies (eq 9).
         self.apply_synergies();
         // 5. Signal-dependent noise with a correlation time (OU process), clipped at 0 and 1.
-        let e = self.subject.error;
+        let (c, e) = (&self.subject.controller, &self.subject.error);
         let rho = if e.noise_correlation_time > 0.0 {
             (-c.control_interval / e.noise_correlation_time).exp()
         } else {
@@ -922,7 +922,7 @@ impl VirtualArm {
         let q = self.q;
         // Excitation = neural command + stretch reflex (eq 8, delayed) + FES on the triceps;
         // activation by the exact update with the excitation held; the Newton warm start.
-        let sp = self.subject.impairment.spasticity;
+        let sp = &self.subject.impairment.spasticity;
         let n_sp = self.model.groups.spastic.len();
         let reflex_on = sp.gain > 0.0 && n_sp > 0;
         if reflex_on {
@@ -933,7 +933,7 @@ impl VirtualArm {
             );
         }
         // Healthy stretch reflexes scale with the descending command, so a relaxed arm has none.
-        let z = self.subject.impedance;
+        let z = &self.subject.impedance;
         let stretch_on =
             self.controller_on && (z.reflex_short_gain > 0.0 || z.reflex_long_gain > 0.0);
         if h != self.decay_h {
@@ -1029,7 +1029,7 @@ impl VirtualArm {
                 self.stretch.between2_push((ts, hs), (tl, hl), t_new)
             } {
                 let excite = muscle::Excite::Lerp {
-                    z: &z,
+                    z,
                     a_cmd: &self.a_cmd,
                     sa: bs.a,
                     sb: bs.b,
@@ -1060,7 +1060,7 @@ impl VirtualArm {
             None
         };
         let spastic = reflex_on.then_some(Spastic {
-            sp: &sp,
+            sp,
             slot: &self.sp_slot,
             delayed: &self.scratch_r,
         });
@@ -1074,7 +1074,7 @@ impl VirtualArm {
                 spastic,
                 stretch_between,
                 Reads {
-                    z: stretch_on.then_some(&z),
+                    z: stretch_on.then_some(z),
                     a_cmd: &self.a_cmd,
                     e_s: &self.scratch_es,
                     e_l: &self.scratch_el,
@@ -1101,7 +1101,7 @@ impl VirtualArm {
             spastic,
             stretch_between,
             Reads {
-                z: stretch_on.then_some(&z),
+                z: stretch_on.then_some(z),
                 a_cmd: &self.a_cmd,
                 e_s: &self.scratch_es,
                 e_l: &self.scratch_el,
@@ -1138,7 +1138,7 @@ impl VirtualArm {
             qd: self.qd,
             h,
             dt: t_new - self.lam_t,
-            impedance: self.controller_on.then_some(z),
+            impedance: self.controller_on.then_some(*z),
             x: &self.x[..],
             x_prev: &self.x_prev[..],
             force_hill: &self.force_hill[..],

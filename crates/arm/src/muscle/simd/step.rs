@@ -61,7 +61,7 @@ pub(crate) struct StepIn<'a> {
     pub h: f64,
     pub dt: f64,
     /// The muscles' impedance about the planned lengths (None: Hill force alone).
-    pub impedance: Option<Impedance>,
+    pub impedance: Option<&'a Impedance>,
     /// The stretch signal's velocity weight (s).
     pub w: f64,
 }
@@ -184,7 +184,7 @@ pub(crate) unsafe fn step(inp: &StepIn, o: StepOut) -> (u64, [f64; 2]) {
     let clip = matches!(inp.excite, Excite::Clip);
     let (q, qd, h, dt, w) = (inp.q, inp.qd, inp.h, inp.dt, inp.w);
     let inv_h = 1.0 / h;
-    let z = inp.impedance.unwrap_or_default();
+    let z = inp.impedance.copied().unwrap_or_default();
     let imp = inp.impedance.is_some();
     let mut iterations = 0u64;
     let mut tau = [0.0f64; 2];
