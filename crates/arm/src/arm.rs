@@ -173,6 +173,8 @@ pub struct VirtualArm {
     /// The model's muscle constants as arrays, for the vector fibre solve (built with the arm:
     /// `model.consts` is not changed after [`VirtualArm::new`]).
     soa: MuscleSoa,
+    /// `soa` and `path_soa` four muscles to a block, for the step pass.
+    step_blocks: muscle::StepBlocks,
     sensed: History,
     reflex: History,
     /// Spindle-like stretch signals of every muscle (L_CEopt) for the healthy reflexes.
@@ -362,6 +364,10 @@ impl VirtualArm {
             tick_fp: vec![0.0; n],
             x_new: vec![0.0; n],
             soa: MuscleSoa::new(&model.consts),
+            step_blocks: muscle::StepBlocks::new(
+                &MuscleSoa::new(&model.consts),
+                &PathSoa::new(&model.paths),
+            ),
             sensed: History::new(H_W, cap),
             reflex: History::new(2 * n_sp, cap),
             stretch: History::new(n, cap),
@@ -964,6 +970,7 @@ impl VirtualArm {
             ($self:ident, $avx2:expr, $excite:expr, $slot:expr) => {{
                 let inp = muscle::StepIn {
                     soa: &$self.soa,
+                    blocks: &$self.step_blocks,
                     consts: &$self.model.consts,
                     paths: &$self.path_soa,
                     excite: $excite,

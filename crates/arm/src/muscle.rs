@@ -11,7 +11,7 @@ use serde::{Deserialize, Serialize};
 #[cfg(target_arch = "x86_64")]
 mod simd;
 #[cfg(target_arch = "x86_64")]
-pub(crate) use simd::step::{Excite, StepIn, StepOut};
+pub(crate) use simd::step::{Excite, StepBlocks, StepIn, StepOut};
 #[cfg(target_arch = "x86_64")]
 pub(crate) use simd::tick::{TickIn, TickOut};
 

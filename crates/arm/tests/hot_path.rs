@@ -557,3 +557,37 @@ fn one_pass_step_equals_the_separate_loops_for_any_muscle_count() {
         }
     }
 }
+
+/// A step no longer than `max_step` (run without the split's arithmetic) is the single internal
+/// step the split gives: bitwise the state of an arm whose `max_step` lies just below the step,
+/// which takes the split (1 + 5e-10 less 1e-9 rounds up to one step of h / 1).
+#[test]
+fn a_step_up_to_max_step_is_the_split_s_single_step() {
+    let mut m = ArmModel::default_model();
+    m.skeleton.shoulder = DEFAULT_SHOULDER;
+    let e = Ellipse::paper([
+        DEFAULT_SHOULDER[0],
+        DEFAULT_SHOULDER[1] + ELLIPSE_CENTRE_FROM_SHOULDER,
+    ]);
+    for h in [1e-3, 0.4e-3, 0.7e-3] {
+        let mut a = VirtualArm::new(m.clone(), Subject::Unimpaired.params(), 5).unwrap();
+        a.initialize(0.0, e.target(0.0), [0.0; 2], 0.0);
+        let mut b = a.clone();
+        b.max_step = h / (1.0 + 5e-10);
+        assert!(b.max_step < h);
+        for k in 0..300 {
+            let tg = e.target(k as f64 * h);
+            a.set_inputs(tg, [0.5, -0.2], 0.0);
+            b.set_inputs(tg, [0.5, -0.2], 0.0);
+            assert_eq!(a.step(h), 1);
+            assert_eq!(b.step(h), 1);
+        }
+        assert_eq!(a.q(), b.q(), "h = {h}");
+        assert_eq!(a.qd(), b.qd(), "h = {h}");
+        assert_eq!(a.forces(), b.forces(), "h = {h}");
+        assert_eq!(a.activations(), b.activations(), "h = {h}");
+        assert_eq!(a.time(), b.time(), "h = {h}");
+        // Longer steps split into equal internal steps of at most max_step.
+        assert_eq!(a.step(2.5 * a.max_step), 3);
+    }
+}

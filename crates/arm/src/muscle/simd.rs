@@ -138,7 +138,17 @@ pub(super) unsafe fn first_evals(
     let mut i = start;
     while i < end {
         let (done, e) = first_eval(
-            k, i, act, fce, l_mtu, x_prev, guess, inv_h, tol, x_out, force_out,
+            &Consts4::of(k, i),
+            i,
+            act,
+            fce,
+            l_mtu,
+            x_prev,
+            guess,
+            inv_h,
+            tol,
+            x_out,
+            force_out,
         );
         finished += done.count_ones();
         if done != 0b1111 {
@@ -179,12 +189,95 @@ struct Eval {
     ndf4: __m256d,
 }
 
+/// The fibre-solve constants of four muscles as vectors (see [`MuscleSoa`]).
+#[derive(Clone, Copy)]
+pub(super) struct Consts4 {
+    pub x_min: __m256d,
+    pub pee_k1: __m256d,
+    pub pee_k2: __m256d,
+    pub pee_slack: __m256d,
+    pub sin_p0_sq: __m256d,
+    pub lceopt: __m256d,
+    pub see_slack: __m256d,
+    pub see_k1: __m256d,
+    pub see_k2: __m256d,
+    pub fmax: __m256d,
+}
+
+/// The number of [`Consts4`] vectors, in its field order.
+pub(super) const CONSTS4: usize = 10;
+
+impl Consts4 {
+    /// Muscles `i..i + 4` of `k` (the CPU must have AVX2; `i + 3 < k.n`).
+    #[inline(always)]
+    pub(super) unsafe fn of(k: &MuscleSoa, i: usize) -> Consts4 {
+        debug_assert!(i + 4 <= k.n);
+        macro_rules! ld {
+            ($v:expr) => {
+                _mm256_loadu_pd($v.as_ptr().add(i))
+            };
+        }
+        Consts4 {
+            x_min: ld!(k.x_min),
+            pee_k1: ld!(k.pee_k1),
+            pee_k2: ld!(k.pee_k2),
+            pee_slack: ld!(k.pee_slack),
+            sin_p0_sq: ld!(k.sin_p0_sq),
+            lceopt: ld!(k.lceopt),
+            see_slack: ld!(k.see_slack),
+            see_k1: ld!(k.see_k1),
+            see_k2: ld!(k.see_k2),
+            fmax: ld!(k.fmax),
+        }
+    }
+
+    /// The [`CONSTS4`] vectors stored from `p` on, in field order (the CPU must have AVX2;
+    /// `p` must hold `4 * CONSTS4` values).
+    #[inline(always)]
+    pub(super) unsafe fn at(p: *const f64) -> Consts4 {
+        macro_rules! ld {
+            ($f:expr) => {
+                _mm256_loadu_pd(p.add(4 * $f))
+            };
+        }
+        Consts4 {
+            x_min: ld!(0),
+            pee_k1: ld!(1),
+            pee_k2: ld!(2),
+            pee_slack: ld!(3),
+            sin_p0_sq: ld!(4),
+            lceopt: ld!(5),
+            see_slack: ld!(6),
+            see_k1: ld!(7),
+            see_k2: ld!(8),
+            fmax: ld!(9),
+        }
+    }
+
+    /// The values of `k`'s muscles `i..i + 4` in [`Consts4::at`]'s order.
+    pub(super) fn values(k: &MuscleSoa, i: usize) -> [[f64; 4]; CONSTS4] {
+        let col = |v: &[f64]| [v[i], v[i + 1], v[i + 2], v[i + 3]];
+        [
+            col(&k.x_min),
+            col(&k.pee_k1),
+            col(&k.pee_k2),
+            col(&k.pee_slack),
+            col(&k.sin_p0_sq),
+            col(&k.lceopt),
+            col(&k.see_slack),
+            col(&k.see_k1),
+            col(&k.see_k2),
+            col(&k.fmax),
+        ]
+    }
+}
+
 /// One first iteration of muscles `i..i + 4`: the finished lanes' results stored into `x_out`
 /// and `force_out`; returns the mask of those lanes and the iteration's values.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 unsafe fn first_eval(
-    k: &MuscleSoa,
+    kc: &Consts4,
     i: usize,
     act: &[f64],
     fce: &[f64],
@@ -196,7 +289,7 @@ unsafe fn first_eval(
     x_out: &mut [f64],
     force_out: &mut [f64],
 ) -> (u32, Eval) {
-    let e = eval(k, i, act, fce, l_mtu, x_prev, guess, inv_h);
+    let e = eval(kc, i, act, fce, l_mtu, x_prev, guess, inv_h);
     let Eval { x, r, dr, f4, ndf4 } = e;
     let zero = _mm256_setzero_pd();
     // Balance::decide's first exit: dr > 0 and |r / dr| < tol.
@@ -207,10 +300,7 @@ unsafe fn first_eval(
         _mm256_cmp_pd::<_CMP_LT_OQ>(abs_step, _mm256_set1_pd(tol)),
     );
     let x_end = _mm256_sub_pd(x, step);
-    let force_n = _mm256_mul_pd(
-        _mm256_sub_pd(f4, _mm256_mul_pd(ndf4, step)),
-        _mm256_loadu_pd(k.fmax.as_ptr().add(i)),
-    );
+    let force_n = _mm256_mul_pd(_mm256_sub_pd(f4, _mm256_mul_pd(ndf4, step)), kc.fmax);
     let m = _mm256_castpd_si256(done);
     _mm256_maskstore_pd(x_out.as_mut_ptr().add(i), m, x_end);
     _mm256_maskstore_pd(force_out.as_mut_ptr().add(i), m, force_n);
@@ -221,7 +311,7 @@ unsafe fn first_eval(
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 unsafe fn eval(
-    k: &MuscleSoa,
+    k: &Consts4,
     i: usize,
     act: &[f64],
     fce: &[f64],
@@ -230,7 +320,7 @@ unsafe fn eval(
     guess: &[f64],
     inv_h: f64,
 ) -> Eval {
-    debug_assert!(i + 4 <= k.n && i + 4 <= act.len() && i + 4 <= guess.len());
+    debug_assert!(i + 4 <= act.len() && i + 4 <= guess.len());
     // Macros rather than closures: the intrinsics inline into this function's features.
     macro_rules! ld {
         ($v:expr) => {
@@ -244,7 +334,7 @@ unsafe fn eval(
     }
     let zero = _mm256_setzero_pd();
     // NewtonState::start: the warm start clamped as f64::clamp does it.
-    let (lo, hi) = (ld!(&k.x_min), set!(MAX_FIBRE_LENGTH));
+    let (lo, hi) = (k.x_min, set!(MAX_FIBRE_LENGTH));
     let g = ld!(guess);
     let x = _mm256_blendv_pd(g, lo, _mm256_cmp_pd::<_CMP_LT_OQ>(g, lo));
     let x = _mm256_blendv_pd(x, hi, _mm256_cmp_pd::<_CMP_GT_OQ>(x, hi));
@@ -277,14 +367,10 @@ unsafe fn eval(
     );
     let df2 = _mm256_mul_pd(_mm256_mul_pd(dnum, inv), inv);
     // pee_force
-    let (f3, df3) = elastic(
-        ld!(&k.pee_k1),
-        ld!(&k.pee_k2),
-        _mm256_sub_pd(x, ld!(&k.pee_slack)),
-    );
+    let (f3, df3) = elastic(k.pee_k1, k.pee_k2, _mm256_sub_pd(x, k.pee_slack));
     // fibre_geometry (parallel-fibred lanes take the exact 1 and 0)
-    let s = ld!(&k.sin_p0_sq);
-    let lceopt = ld!(&k.lceopt);
+    let s = k.sin_p0_sq;
+    let lceopt = k.lceopt;
     let parallel = _mm256_cmp_pd::<_CMP_EQ_OQ>(s, zero);
     let rr = _mm256_sqrt_pd(_mm256_sub_pd(_mm256_mul_pd(x, x), s));
     let inv_xr = _mm256_div_pd(set!(1.0), _mm256_mul_pd(x, rr));
@@ -306,8 +392,8 @@ unsafe fn eval(
         parallel,
     );
     // see_force at the tendon elongation
-    let e = _mm256_sub_pd(_mm256_sub_pd(ld!(l_mtu), proj), ld!(&k.see_slack));
-    let (f4, df4) = elastic(ld!(&k.see_k1), ld!(&k.see_k2), e);
+    let e = _mm256_sub_pd(_mm256_sub_pd(ld!(l_mtu), proj), k.see_slack);
+    let (f4, df4) = elastic(k.see_k1, k.see_k2, e);
     // residual
     let fib = _mm256_add_pd(
         _mm256_add_pd(_mm256_mul_pd(_mm256_mul_pd(af, f1), f2), f3),

@@ -12,7 +12,7 @@
 
 use super::super::{decay_scalar, Balance, MuscleConsts, MuscleSoa, NewtonState, NEWTON_MAX};
 use super::super::{FibreSolve, NEWTON_TOL};
-use super::{decays4, first_eval, neg};
+use super::{decays4, first_eval, neg, Consts4, CONSTS4};
 use crate::impedance::{muscle_force, reflex_excitation, Impedance};
 use crate::path::PathSoa;
 use std::arch::x86_64::*;
@@ -38,9 +38,51 @@ pub(crate) enum Excite<'a> {
     },
 }
 
+/// The step's read-only constants of each four muscles in one block (one base pointer and
+/// fixed offsets in the pass, so that its loop does not run out of registers for array
+/// pointers): the fibre solve's ([`Consts4`]'s order), then the paths' a0, c1, c2 and offsets
+/// (shoulder, elbow each). Muscles past the last multiple of four have no block.
+#[derive(Debug, Clone, Default, serde::Serialize, serde::Deserialize)]
+pub struct StepBlocks {
+    n: usize,
+    data: Vec<f64>,
+}
+
+/// Where the paths' vectors start in a block, and a block's width in vectors.
+const PATH0: usize = CONSTS4;
+const BLOCK: usize = CONSTS4 + 7;
+
+impl StepBlocks {
+    /// The blocks of the muscles of `soa` with the paths `paths` (as many).
+    pub fn new(soa: &MuscleSoa, paths: &PathSoa) -> StepBlocks {
+        let n = soa.n;
+        let mut data = Vec::with_capacity(n / 4 * 4 * BLOCK);
+        for i in (0..n / 4 * 4).step_by(4) {
+            for v in Consts4::values(soa, i) {
+                data.extend_from_slice(&v);
+            }
+            let p = paths;
+            for col in [
+                &p.a0,
+                &p.c1[0],
+                &p.c1[1],
+                &p.c2[0],
+                &p.c2[1],
+                &p.offset[0],
+                &p.offset[1],
+            ] {
+                data.extend_from_slice(&col[i..i + 4]);
+            }
+        }
+        StepBlocks { n, data }
+    }
+}
+
 /// What the step reads (arrays of the `n` muscles of `soa`).
 pub(crate) struct StepIn<'a> {
     pub soa: &'a MuscleSoa,
+    /// `soa`'s and `paths`' blocks.
+    pub blocks: &'a StepBlocks,
     pub consts: &'a [MuscleConsts],
     pub paths: &'a PathSoa,
     pub excite: Excite<'a>,
@@ -129,19 +171,13 @@ pub(crate) unsafe fn step(inp: &StepIn, o: StepOut) -> (u64, [f64; 2]) {
     let zero = _mm256_setzero_pd();
     let one = set!(1.0);
     let two = set!(2.0);
-    let p = inp.paths;
-    let (a0, c10, c11, c20, c21, o0, o1) = (
-        &p.a0[..n],
-        &p.c1[0][..n],
-        &p.c1[1][..n],
-        &p.c2[0][..n],
-        &p.c2[1][..n],
-        &p.offset[0][..n],
-        &p.offset[1][..n],
-    );
+    let n4 = n / 4 * 4;
+    // Every block the loop reads is there.
+    assert!(inp.blocks.n == n && inp.blocks.data.len() == n4 * BLOCK);
+    let blocks = inp.blocks.data.as_ptr();
     let (u_neural, decay_hat) = (&inp.u_neural[..n], &inp.decay_hat[..n]);
     let (fce, x, x_prev) = (&inp.fce_scale[..n], &inp.x[..n], &inp.x_prev[..n]);
-    let (lam, lam_dot, lceopt) = (&inp.lam[..n], &inp.lam_dot[..n], &k.lceopt[..n]);
+    let (lam, lam_dot) = (&inp.lam[..n], &inp.lam_dot[..n]);
     let (c1, c2) = (&k.c1[..n], &k.c2[..n]);
     let consts = &inp.consts[..n];
     let (a_hat, exc, decay, decay_u) = (
@@ -188,9 +224,15 @@ pub(crate) unsafe fn step(inp: &StepIn, o: StepOut) -> (u64, [f64; 2]) {
     let imp = inp.impedance.is_some();
     let mut iterations = 0u64;
     let mut tau = [0.0f64; 2];
-    let n4 = n / 4 * 4;
     let mut i = 0;
     while i < n4 {
+        // This four's block, and a load of its vector `f`.
+        let b = blocks.add(i * BLOCK);
+        macro_rules! lb {
+            ($f:expr) => {
+                _mm256_loadu_pd(b.add(4 * ($f)))
+            };
+        }
         // The efference copy follows the descending command alone.
         let u = ld!(u_neural, i);
         st!(
@@ -242,12 +284,17 @@ pub(crate) unsafe fn step(inp: &StepIn, o: StepOut) -> (u64, [f64; 2]) {
             i,
             _mm256_sub_pd(_mm256_mul_pd(two, x0), ld!(x_prev, i))
         );
-        let d0 = _mm256_sub_pd(set!(q[0]), ld!(o0, i));
-        let d1 = _mm256_sub_pd(set!(q[1]), ld!(o1, i));
-        let (k10, k11, k20, k21) = (ld!(c10, i), ld!(c11, i), ld!(c20, i), ld!(c21, i));
+        let d0 = _mm256_sub_pd(set!(q[0]), lb!(PATH0 + 5));
+        let d1 = _mm256_sub_pd(set!(q[1]), lb!(PATH0 + 6));
+        let (k10, k11, k20, k21) = (
+            lb!(PATH0 + 1),
+            lb!(PATH0 + 2),
+            lb!(PATH0 + 3),
+            lb!(PATH0 + 4),
+        );
         let l = _mm256_add_pd(
             _mm256_add_pd(
-                ld!(a0, i),
+                lb!(PATH0),
                 _mm256_mul_pd(_mm256_add_pd(k10, _mm256_mul_pd(k20, d0)), d0),
             ),
             _mm256_mul_pd(_mm256_add_pd(k11, _mm256_mul_pd(k21, d1)), d1),
@@ -255,7 +302,17 @@ pub(crate) unsafe fn step(inp: &StepIn, o: StepOut) -> (u64, [f64; 2]) {
         st!(len, i, l);
         // The fibre solve: its previous length is the current one.
         let (done, ev) = first_eval(
-            k, i, act, fce, len, x, guess, inv_h, NEWTON_TOL, x_new, force_hill,
+            &Consts4::at(b),
+            i,
+            act,
+            fce,
+            len,
+            x,
+            guess,
+            inv_h,
+            NEWTON_TOL,
+            x_new,
+            force_hill,
         );
         iterations += done.count_ones() as u64;
         if done != 0b1111 {
@@ -331,15 +388,22 @@ pub(crate) unsafe fn step(inp: &StepIn, o: StepOut) -> (u64, [f64; 2]) {
             st!(
                 e,
                 i,
-                _mm256_div_pd(
-                    _mm256_add_pd(dl, _mm256_mul_pd(set!(w), dv)),
-                    ld!(lceopt, i)
-                )
+                _mm256_div_pd(_mm256_add_pd(dl, _mm256_mul_pd(set!(w), dv)), lb!(5))
             );
         }
         i += 4;
     }
     // The last muscles (fewer than four): the same pipeline one muscle at a time.
+    let (p, lceopt) = (inp.paths, &k.lceopt);
+    let (a0, c10, c11, c20, c21, o0, o1) = (
+        &p.a0,
+        &p.c1[0],
+        &p.c1[1],
+        &p.c2[0],
+        &p.c2[1],
+        &p.offset[0],
+        &p.offset[1],
+    );
     for j in n4..n {
         let u = u_neural[j];
         a_hat[j] = u + (a_hat[j] - u) * decay_hat[j];
