@@ -469,7 +469,33 @@ unsafe fn decays4(
     decay: &mut [f64],
     decay_u: &mut [f64],
 ) -> bool {
-    debug_assert!(i + 4 <= c1.len() && i + 4 <= c2.len() && i + 4 <= u.len());
+    debug_assert!(i + 4 <= c1.len() && i + 4 <= c2.len());
+    decays4v(
+        _mm256_loadu_pd(c1.as_ptr().add(i)),
+        _mm256_loadu_pd(c2.as_ptr().add(i)),
+        i,
+        u,
+        h,
+        decay,
+        decay_u,
+    )
+}
+
+/// [`decays4`] with the four muscles' c1 and c2 as vectors.
+///
+/// # Safety
+/// The CPU must have AVX2 and every slice must hold index `i + 3`.
+#[inline(always)]
+pub(super) unsafe fn decays4v(
+    c1: __m256d,
+    c2: __m256d,
+    i: usize,
+    u: &[f64],
+    h: f64,
+    decay: &mut [f64],
+    decay_u: &mut [f64],
+) -> bool {
+    debug_assert!(i + 4 <= u.len());
     debug_assert!(i + 4 <= decay.len() && i + 4 <= decay_u.len());
     let uv = _mm256_loadu_pd(u.as_ptr().add(i));
     let du = _mm256_loadu_pd(decay_u.as_ptr().add(i));
@@ -478,10 +504,7 @@ unsafe fn decays4(
     if mask == 0 {
         return true;
     }
-    let k = _mm256_add_pd(
-        _mm256_mul_pd(_mm256_loadu_pd(c1.as_ptr().add(i)), uv),
-        _mm256_loadu_pd(c2.as_ptr().add(i)),
-    );
+    let k = _mm256_add_pd(_mm256_mul_pd(c1, uv), c2);
     let arg = _mm256_mul_pd(neg(k), _mm256_set1_pd(h));
     let abs = _mm256_andnot_pd(_mm256_set1_pd(-0.0), arg);
     // Ordered compare: false for NaN, as the scalar exp's `!(|x| >= 708 || x.is_nan())`.

@@ -12,7 +12,7 @@
 
 use super::super::{decay_scalar, Balance, MuscleConsts, MuscleSoa, NewtonState, NEWTON_MAX};
 use super::super::{FibreSolve, NEWTON_TOL};
-use super::{decays4, first_eval, neg, Consts4, CONSTS4};
+use super::{decays4v, first_eval, neg, Consts4, CONSTS4};
 use crate::impedance::{muscle_force, reflex_excitation, Impedance};
 use crate::path::PathSoa;
 use std::arch::x86_64::*;
@@ -41,7 +41,8 @@ pub(crate) enum Excite<'a> {
 /// The step's read-only constants of each four muscles in one block (one base pointer and
 /// fixed offsets in the pass, so that its loop does not run out of registers for array
 /// pointers): the fibre solve's ([`Consts4`]'s order), then the paths' a0, c1, c2 and offsets
-/// (shoulder, elbow each). Muscles past the last multiple of four have no block.
+/// (shoulder, elbow each), then the activation constants c1 and c2. Muscles past the last
+/// multiple of four have no block.
 #[derive(Debug, Clone, Default, serde::Serialize, serde::Deserialize)]
 pub struct StepBlocks {
     n: usize,
@@ -50,7 +51,9 @@ pub struct StepBlocks {
 
 /// Where the paths' vectors start in a block, and a block's width in vectors.
 const PATH0: usize = CONSTS4;
-const BLOCK: usize = CONSTS4 + 7;
+const BLOCK: usize = CONSTS4 + 9;
+/// Where the activation constants c1 and c2 are.
+const ACT0: usize = CONSTS4 + 7;
 
 impl StepBlocks {
     /// The blocks of the muscles of `soa` with the paths `paths` (as many).
@@ -73,6 +76,8 @@ impl StepBlocks {
             ] {
                 data.extend_from_slice(&col[i..i + 4]);
             }
+            data.extend_from_slice(&soa.c1[i..i + 4]);
+            data.extend_from_slice(&soa.c2[i..i + 4]);
         }
         StepBlocks { n, data }
     }
@@ -178,7 +183,6 @@ pub(crate) unsafe fn step(inp: &StepIn, o: StepOut) -> (u64, [f64; 2]) {
     let (u_neural, decay_hat) = (&inp.u_neural[..n], &inp.decay_hat[..n]);
     let (fce, x, x_prev) = (&inp.fce_scale[..n], &inp.x[..n], &inp.x_prev[..n]);
     let (lam, lam_dot) = (&inp.lam[..n], &inp.lam_dot[..n]);
-    let (c1, c2) = (&k.c1[..n], &k.c2[..n]);
     let consts = &inp.consts[..n];
     let (a_hat, exc, decay, decay_u) = (
         &mut a_hat[..n],
@@ -263,9 +267,9 @@ pub(crate) unsafe fn step(inp: &StepIn, o: StepOut) -> (u64, [f64; 2]) {
             st!(exc, i, _mm256_min_pd(one, _mm256_max_pd(zero, u)));
         }
         // Activation decays (cached) and the activation over the step.
-        if !decays4(c1, c2, i, exc, h, decay, decay_u) {
+        if !decays4v(lb!(ACT0), lb!(ACT0 + 1), i, exc, h, decay, decay_u) {
             for j in i..i + 4 {
-                decay_scalar(c1[j], c2[j], exc[j], h, &mut decay[j], &mut decay_u[j]);
+                decay_scalar(k.c1[j], k.c2[j], exc[j], h, &mut decay[j], &mut decay_u[j]);
             }
         }
         let e = ld!(exc, i);
@@ -414,7 +418,7 @@ pub(crate) unsafe fn step(inp: &StepIn, o: StepOut) -> (u64, [f64; 2]) {
         } else if clip {
             exc[j] = u.clamp(0.0, 1.0);
         }
-        decay_scalar(c1[j], c2[j], exc[j], h, &mut decay[j], &mut decay_u[j]);
+        decay_scalar(k.c1[j], k.c2[j], exc[j], h, &mut decay[j], &mut decay_u[j]);
         let e = exc[j];
         act[j] = e + (act[j] - e) * decay[j];
         guess[j] = 2.0 * x[j] - x_prev[j];
