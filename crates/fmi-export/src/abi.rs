@@ -26,8 +26,11 @@ use crate::instance::{category_index, category_names, emit, Instance, Kind, CAT_
 use crate::model::{InstantiateContext, Model};
 use crate::snapshot::{self, StateHandle};
 use crate::state::{mask, Phase};
+use std::any::TypeId;
+use std::collections::HashMap;
 use std::ffi::{c_char, c_int, c_uchar, CStr, CString};
 use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::sync::{Mutex, OnceLock};
 
 /// Default work limit of one `fmi2DoStep`, in the model's internal steps (100 s of simulated
 /// time at the models' 1 ms internal step; the arm takes about 0.2 s of wall time for that).
@@ -215,6 +218,26 @@ pub unsafe fn instantiate<M: Model>(
     }
 }
 
+/// [`crate::xml::validate_table`] of `M`'s info and variable table, checked once per model
+/// type and process: both are fixed for the type (the table is built once per process), so
+/// every instantiation after the first reads the verdict instead of checking the table again.
+fn validated_table<M: Model>() -> Result<(), Vec<String>> {
+    type Verdicts = HashMap<TypeId, Result<(), Vec<String>>>;
+    static CACHE: OnceLock<Mutex<Verdicts>> = OnceLock::new();
+    let cache = CACHE.get_or_init(Default::default);
+    let key = TypeId::of::<M>();
+    if let Some(v) = cache.lock().unwrap_or_else(|e| e.into_inner()).get(&key) {
+        return v.clone();
+    }
+    let verdict = crate::xml::validate_table(&M::info(), M::variables());
+    cache
+        .lock()
+        .unwrap_or_else(|e| e.into_inner())
+        .entry(key)
+        .or_insert(verdict)
+        .clone()
+}
+
 unsafe fn instantiate_inner<M: Model>(
     instance_name: fmi2String,
     fmu_type: c_int,
@@ -248,7 +271,7 @@ unsafe fn instantiate_inner<M: Model>(
             )
         }
     }
-    if let Err(p) = crate::xml::validate_table(&M::info(), M::variables()) {
+    if let Err(p) = validated_table::<M>() {
         return fail(
             &cname,
             format!("the model's variable table is invalid: {}", p.join("; ")),

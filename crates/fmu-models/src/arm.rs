@@ -12,12 +12,13 @@ use fmi_export::{
     VariableBlock,
 };
 use pulsr_arm::impedance::DEFAULT_IMPEDANCE;
-use pulsr_arm::model::RESOURCE_FILE_NAME;
+use pulsr_arm::model::{ModelError, DEFAULT_MODEL_JSON, RESOURCE_FILE_NAME};
 use pulsr_arm::{ArmModel, Subject, Target, VirtualArm, DEFAULT_SHOULDER, SUBJECT_NAMES};
 use serde::{Deserialize, Serialize};
+use std::cell::RefCell;
 use std::f64::consts::PI;
 use std::path::{Path, PathBuf};
-use std::sync::{LazyLock, OnceLock};
+use std::sync::{LazyLock, Mutex, OnceLock};
 
 /// The start point (m, table frame) of the trajectory FMU's default path: arm.fmu's target
 /// start value, so that the arm alone holds its hand still there.
@@ -431,7 +432,7 @@ pub struct ArmVars {
 
 fn muscle_names() -> &'static [String] {
     static NAMES: OnceLock<Vec<String>> = OnceLock::new();
-    NAMES.get_or_init(|| ArmModel::default_model().names)
+    NAMES.get_or_init(|| shipped_model().names)
 }
 
 /// The arm FMU.
@@ -440,17 +441,25 @@ pub struct ArmFmu {
     vars: ArmVars,
     resources_dir: Option<PathBuf>,
     start_time: f64,
+    /// The arm. In Initialization Mode: the arm as built from [`ArmFmu::template`]'s
+    /// parameters at enter, not yet placed (exit places it, the placement of a read is made
+    /// on a copy).
     arm: VirtualArm,
     /// Maps the FMU's muscle order (the shipped model's) onto the loaded model's.
     order: Vec<usize>,
     /// Upper-arm and forearm lengths of the loaded model (m): the reach of the hand.
     limbs: [f64; 2],
-    /// In Initialization Mode: every accepted set recomputes the t0 outputs.
+    /// In Initialization Mode: a set only marks the placement stale; a read of an output and
+    /// exit place the arm for the values then set.
     in_init: bool,
-    /// The arm as built from `built_from` before `initialize` (Initialization Mode only;
-    /// rebuilt when a parameter changes, cloned for each recomputation).
+    /// Initialization Mode only: the parameters `arm` was built from at enter (None: it was
+    /// not, e.g. after a state restore).
     #[serde(skip)]
-    built: Option<(ArmParams, VirtualArm)>,
+    template: Option<ArmParams>,
+    /// Initialization Mode only: the last placement made for a read (behind a cell because a
+    /// read takes `&self`).
+    #[serde(skip)]
+    init: RefCell<InitPlacement>,
     /// The muscle outputs were not copied from the arm since its last step: reads of one go
     /// to the arm itself (the same values [`ArmFmu::publish`] would copy), so a step does
     /// not pay for 32 outputs no host reads. The joint-level outputs are always in
@@ -459,7 +468,9 @@ pub struct ArmFmu {
     muscles_live: bool,
 }
 
-/// First value reference of the muscle block (`ArmVars::muscles`).
+/// First value reference of the joint-level outputs (`ArmVars::out`) and of the muscle
+/// block (`ArmVars::muscles`).
+const OUT_VR: u32 = ArmVars::OUT;
 const MUSCLE_VR: u32 = ArmVars::MUSCLES;
 
 /// The Real inputs (value references 100-108), which the master sets before every step.
@@ -525,6 +536,56 @@ impl ArmOutputs {
     }
 }
 
+/// An arm placed at t0 in Initialization Mode, for the outputs read there.
+#[derive(Debug, Clone)]
+struct Placed {
+    arm: VirtualArm,
+    order: Vec<usize>,
+    limbs: [f64; 2],
+}
+
+/// The placement of Initialization Mode's reads.
+#[derive(Debug, Clone, Default)]
+struct InitPlacement {
+    /// The last placement that succeeded since enter (the outputs read until another one
+    /// succeeds; before any, the output variables).
+    placed: Option<Placed>,
+    /// Whether `placed` is the placement of the current parameters, inputs and start time
+    /// (cleared by every accepted set).
+    current: bool,
+}
+
+/// A parsed model file by its text, shared by the instances of the process: parsing and
+/// compiling the shipped model costs more than building the rest of an arm, and every
+/// instance parses the same text. Each instance gets its own copy (instances share nothing);
+/// a file whose text changed is parsed again.
+fn parse_model(text: &str) -> Result<ArmModel, ModelError> {
+    static CACHE: Mutex<Vec<(String, ArmModel)>> = Mutex::new(Vec::new());
+    let mut cache = CACHE.lock().unwrap_or_else(|e| e.into_inner());
+    if let Some((_, m)) = cache.iter().find(|(t, _)| t == text) {
+        return Ok(m.clone());
+    }
+    let m = ArmModel::from_json(text)?;
+    if cache.len() >= 4 {
+        cache.remove(0);
+    }
+    cache.push((text.to_string(), m.clone()));
+    Ok(m)
+}
+
+/// [`ArmModel::default_model`] through [`parse_model`].
+fn shipped_model() -> ArmModel {
+    // The embedded file is checked by a test; a failure here is a build defect, not input.
+    parse_model(DEFAULT_MODEL_JSON).expect("embedded arm model is valid")
+}
+
+/// [`ArmModel::from_path`] through [`parse_model`] (the same errors).
+fn model_from_path(path: &Path) -> Result<ArmModel, ModelError> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| ModelError(format!("cannot read '{}': {e}", path.display())))?;
+    parse_model(&text).map_err(|e| ModelError(format!("'{}': {}", path.display(), e.0)))
+}
+
 impl ArmParams {
     /// The parameters that take the subject preset at -1 accept -1 or their range's
     /// non-negative part, nothing in between.
@@ -557,14 +618,13 @@ impl ArmParams {
 }
 
 impl ArmFmu {
-    /// Resolve and load the model file.
-    fn load_model(&self) -> ModelResult<ArmModel> {
-        let res = self.resources_dir.as_deref();
-        let file = &self.vars.params.model_file;
+    /// Resolve and load the model file of `p` (`res`: the resources directory).
+    fn load_model(p: &ArmParams, res: Option<&Path>) -> ModelResult<ArmModel> {
+        let file = &p.model_file;
         if file.is_empty() {
             return match res.map(|d| d.join(RESOURCE_FILE_NAME)) {
-                Some(p) if p.is_file() => ArmModel::from_path(&p).map_err(|e| e.to_string()),
-                _ => Ok(ArmModel::default_model()),
+                Some(p) if p.is_file() => model_from_path(&p).map_err(|e| e.to_string()),
+                _ => Ok(shipped_model()),
             };
         }
         let given = Path::new(file);
@@ -579,15 +639,15 @@ impl ArmFmu {
                     .unwrap_or_default()
             ));
         };
-        ArmModel::from_path(&path).map_err(|e| format!("parameter model_file: {e}"))
+        model_from_path(&path).map_err(|e| format!("parameter model_file: {e}"))
     }
 
-    /// Build the virtual arm from the parameters.
-    fn build(&self) -> ModelResult<(VirtualArm, Vec<usize>, [f64; 2])> {
-        let p = &self.vars.params;
+    /// Build the virtual arm from the parameters `p` (`res`: the resources directory), not
+    /// placed.
+    fn build(p: &ArmParams, res: Option<&Path>) -> ModelResult<Placed> {
         p.check_ranges()?;
         p.check_presets()?;
-        let mut model = self.load_model()?;
+        let mut model = Self::load_model(p, res)?;
         let names = muscle_names();
         let mut order = Vec::with_capacity(names.len());
         for n in names {
@@ -660,7 +720,7 @@ impl ArmFmu {
         }
         let arm = VirtualArm::new(model, sp, p.seed as u32 as u64)
             .map_err(|e| format!("parameter {e}"))?;
-        Ok((arm, order, limbs))
+        Ok(Placed { arm, order, limbs })
     }
 
     fn target(&self) -> Target {
@@ -673,11 +733,11 @@ impl ArmFmu {
     }
 
     /// Refuses a start target the hand cannot reach from the shoulder (the posture would be
-    /// the singular stretched arm).
-    fn check_reach(&self, target: [f64; 2]) -> ModelResult<()> {
+    /// the singular stretched arm) with upper-arm and forearm lengths `limbs` (m).
+    fn check_reach(&self, limbs: [f64; 2], target: [f64; 2]) -> ModelResult<()> {
         let p = &self.vars.params;
         let d = (target[0] - p.shoulder_x).hypot(target[1] - p.shoulder_y);
-        let [l1, l2] = self.limbs;
+        let [l1, l2] = limbs;
         let (lo, hi) = ((l1 - l2).abs() + 1e-3, l1 + l2 - 1e-3);
         if (lo..=hi).contains(&d) {
             return Ok(());
@@ -688,47 +748,77 @@ impl ArmFmu {
         ))
     }
 
-    /// Initialization Mode: the arm built from the current parameters (rebuilt only when
-    /// they changed) and placed at t0 with the hand on the current target by IK; the
-    /// outputs then hold their t0 values.
-    fn place(&mut self) -> ModelResult<()> {
-        let arm = self.built()?.clone();
-        let (tg, f) = (self.target(), self.force());
-        self.check_reach(tg.pos)?;
-        self.arm = arm;
-        self.arm
-            .initialize(self.start_time, tg, f, self.vars.inputs.fes);
-        if self.vars.params.relaxed == 1.0 {
-            self.arm.relax();
-        }
-        self.publish();
-        Ok(())
+    /// Whether `arm` is the unplaced arm of the current parameters (Initialization Mode).
+    fn template_current(&self) -> bool {
+        self.template.as_ref() == Some(&self.vars.params)
     }
 
-    /// The arm built from the current parameters, before `initialize` (rebuilt only when
-    /// they changed).
-    fn built(&mut self) -> ModelResult<&VirtualArm> {
-        if self
-            .built
-            .as_ref()
-            .is_none_or(|(p, _)| *p != self.vars.params)
-        {
-            let (arm, order, limbs) = self.build()?;
-            self.order = order;
-            self.limbs = limbs;
-            self.built = Some((self.vars.params.clone(), arm));
+    /// Places `a` (an unplaced arm of parameters `p`) at t0 = `start_time` with the hand on
+    /// the target of `inputs` by IK, as exit does.
+    fn place_arm(a: &mut VirtualArm, start_time: f64, p: &ArmParams, inputs: &ArmInputs) {
+        let i = inputs;
+        let tg = Target {
+            pos: [i.target_x, i.target_y],
+            vel: [i.target_vx, i.target_vy],
+            acc: [i.target_ax, i.target_ay],
+        };
+        a.initialize(start_time, tg, [i.force_x, i.force_y], i.fes);
+        if p.relaxed == 1.0 {
+            a.relax();
         }
-        self.built
-            .as_ref()
-            .map(|(_, a)| a)
-            .ok_or_else(|| "arm: not built".to_string())
     }
 
-    /// After every accepted set: in Initialization Mode the outputs follow at once (a set
-    /// that leaves the parameters inconsistent keeps the last outputs; exit reports it).
+    /// Initialization Mode: the arm of the current parameters placed at t0 for the current
+    /// inputs, on a copy of the unplaced arm (built anew when a parameter changed since
+    /// enter); `arm` stays as it is.
+    fn placed_copy(&self) -> ModelResult<Placed> {
+        let mut b = if self.template_current() {
+            Placed {
+                arm: self.arm.clone(),
+                order: self.order.clone(),
+                limbs: self.limbs,
+            }
+        } else {
+            Self::build(&self.vars.params, self.resources_dir.as_deref())?
+        };
+        self.check_reach(b.limbs, self.target().pos)?;
+        Self::place_arm(
+            &mut b.arm,
+            self.start_time,
+            &self.vars.params,
+            &self.vars.inputs,
+        );
+        Ok(b)
+    }
+
+    /// A read in Initialization Mode: the output `vr` of the placement for the values set
+    /// now, placed first when a set made the last one stale (the values FMI requires, as if
+    /// every set had placed the arm). When the values set cannot be placed (exit reports
+    /// why), the last placement that succeeded since enter; None: `vr` is not an output, or
+    /// no placement succeeded yet (the output variables hold the values).
+    fn init_output(&self, vr: u32) -> Option<f64> {
+        let is_output = vr.wrapping_sub(OUT_VR) < ArmOutputs::LEN
+            || (vr.wrapping_sub(MUSCLE_VR) as usize) < 2 * muscle_names().len();
+        if !is_output {
+            return None;
+        }
+        let mut init = self.init.borrow_mut();
+        if !init.current {
+            if let Ok(p) = self.placed_copy() {
+                init.placed = Some(p);
+                init.current = true;
+            }
+        }
+        let p = init.placed.as_ref()?;
+        output_of(&p.arm, &p.order, vr)
+    }
+
+    /// After every accepted set: in Initialization Mode the placement is stale (a read or
+    /// exit places the arm again).
+    #[inline]
     fn after_set(&mut self) {
         if self.in_init {
-            let _ = self.place();
+            self.init.get_mut().current = false;
         }
     }
 
@@ -858,6 +948,32 @@ impl ArmFmu {
     }
 }
 
+/// The output with value reference `vr` of arm `a` whose muscles map onto the FMU's by
+/// `order` (None: `vr` is not an output).
+#[inline]
+fn output_of(a: &VirtualArm, order: &[usize], vr: u32) -> Option<f64> {
+    let k = vr.wrapping_sub(OUT_VR);
+    let pair = |p: [f64; 2]| p[(k & 1) as usize];
+    Some(match k {
+        0 | 1 => pair(a.hand()),
+        2 | 3 => pair(a.hand_velocity()),
+        4 | 5 => pair(a.q()),
+        6 | 7 => pair(a.qd()),
+        8 | 9 => pair(a.requested_torque()),
+        10 | 11 => pair(a.muscle_torque()),
+        12 | 13 => pair(a.shortfall()),
+        _ => {
+            let m = vr.wrapping_sub(MUSCLE_VR) as usize;
+            let j = *order.get(m / 2)?;
+            if m.is_multiple_of(2) {
+                a.activations()[j]
+            } else {
+                a.forces()[j]
+            }
+        }
+    })
+}
+
 impl Model for ArmFmu {
     fn info() -> ModelInfo {
         ModelInfo {
@@ -876,22 +992,20 @@ impl Model for ArmFmu {
     }
 
     fn instantiate(ctx: &InstantiateContext) -> ModelResult<Self> {
+        let vars = ArmVars::start_values();
+        let Placed { arm, order, limbs } = Self::build(&vars.params, ctx.resources_dir.as_deref())?;
         let mut f = ArmFmu {
-            vars: ArmVars::start_values(),
+            vars,
             resources_dir: ctx.resources_dir.clone(),
             start_time: 0.0,
-            arm: VirtualArm::new(ArmModel::default_model(), Subject::Unimpaired.params(), 1)
-                .map_err(|e| e.to_string())?,
-            order: (0..muscle_names().len()).collect(),
-            limbs: [0.0; 2],
+            arm,
+            order,
+            limbs,
             in_init: false,
-            built: None,
+            template: None,
+            init: RefCell::default(),
             muscles_live: false,
         };
-        let (arm, order, limbs) = f.build()?;
-        f.arm = arm;
-        f.order = order;
-        f.limbs = limbs;
         f.publish();
         Ok(f)
     }
@@ -899,17 +1013,43 @@ impl Model for ArmFmu {
     fn enter_initialization(&mut self, start_time: f64) -> ModelResult<()> {
         self.start_time = start_time;
         self.in_init = true;
-        self.built = None;
-        // the parameters set so far must build an arm; the start target may still come
-        self.built()?;
-        let _ = self.place();
+        self.muscles_live = false;
+        *self.init.get_mut() = InitPlacement::default();
+        self.template = None;
+        // the parameters set so far must build an arm (the model file is read again); the
+        // start target may still come
+        let b = Self::build(&self.vars.params, self.resources_dir.as_deref())?;
+        (self.arm, self.order, self.limbs) = (b.arm, b.order, b.limbs);
+        self.template = Some(self.vars.params.clone());
         Ok(())
     }
 
     fn exit_initialization(&mut self) -> ModelResult<()> {
-        self.place()?;
+        let init = self.init.get_mut();
+        if init.current && init.placed.is_some() {
+            // a read placed the arm for the values set now
+            if let Some(p) = init.placed.take() {
+                (self.arm, self.order, self.limbs) = (p.arm, p.order, p.limbs);
+            }
+        } else {
+            if !self.template_current() {
+                let b = Self::build(&self.vars.params, self.resources_dir.as_deref())?;
+                (self.arm, self.order, self.limbs) = (b.arm, b.order, b.limbs);
+                self.template = Some(self.vars.params.clone());
+            }
+            self.check_reach(self.limbs, self.target().pos)?;
+            // the unplaced arm itself is placed (no copy: it is not needed after exit)
+            Self::place_arm(
+                &mut self.arm,
+                self.start_time,
+                &self.vars.params,
+                &self.vars.inputs,
+            );
+        }
+        *self.init.get_mut() = InitPlacement::default();
+        self.publish();
         self.in_init = false;
-        self.built = None;
+        self.template = None;
         Ok(())
     }
 
@@ -941,6 +1081,10 @@ impl Model for ArmFmu {
             if let Some(v) = self.live_muscle(vr) {
                 return Ok(v);
             }
+        } else if self.in_init {
+            if let Some(v) = self.init_output(vr) {
+                return Ok(v);
+            }
         }
         fmi_export::Access::real(&self.vars, vr)
     }
@@ -952,6 +1096,13 @@ impl Model for ArmFmu {
     // inlined into the FMI entry point that calls it (one call a step)
     #[inline]
     fn get_reals(&self, vrs: &[u32], out: &mut [f64]) -> ModelResult<()> {
+        if self.in_init {
+            // the placement for the values set now (see `init_output`)
+            for (&vr, o) in vrs.iter().zip(out.iter_mut()) {
+                *o = self.get_real(vr)?;
+            }
+            return Ok(());
+        }
         let k = JOINT_RUN.get(&self.vars, vrs, out);
         if k == vrs.len().min(out.len()) {
             return Ok(());

@@ -327,9 +327,29 @@ impl Simulation {
         self.recording.push_gathered(t, &self.now, &self.recorded);
     }
 
-    /// setup_experiment and the initialization protocol: all units enter initialization;
-    /// then, in the algorithm's order, each gets its inputs from the current outputs and
-    /// exits initialization. Records the row at start_time.
+    /// The units whose values read in Initialization Mode (before any unit exits) are used:
+    /// the sources of an input set before the source itself exits (from its own inputs or
+    /// those of a unit before it in the order). The values of any other unit are read again
+    /// after its exit before they are used, so reading them in the mode would only make it
+    /// compute outputs early (the arm's placement at t0 is the bulk of a trial's setup).
+    fn read_in_initialization(&self) -> Vec<usize> {
+        let mut position = vec![0; self.units.len()];
+        for (k, &u) in self.order.iter().enumerate() {
+            position[u] = k;
+        }
+        let mut used = vec![false; self.units.len()];
+        for (k, &u) in self.order.iter().enumerate() {
+            for &su in &self.inputs[u].src_unit {
+                used[su] |= position[su] >= k;
+            }
+        }
+        (0..self.units.len()).filter(|&u| used[u]).collect()
+    }
+
+    /// setup_experiment and the initialization protocol: all units enter initialization and
+    /// the values of those read there are read ([`Simulation::read_in_initialization`]);
+    /// then, in the algorithm's order, each gets its inputs from the current outputs, exits
+    /// initialization and is read. Records the row at start_time.
     pub fn initialize(&mut self) -> Result<()> {
         if self.phase != Phase::Configured {
             return Err(MasterError::config(
@@ -344,7 +364,7 @@ impl Simulation {
         for u in &mut self.units {
             u.enter_initialization()?;
         }
-        for u in 0..self.units.len() {
+        for u in self.read_in_initialization() {
             self.read_unit(u)?;
         }
         let mut exited = vec![false; self.units.len()];
