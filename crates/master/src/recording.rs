@@ -73,14 +73,34 @@ impl Recording {
     }
 
     /// Appends the row `t, src[columns[0]], src[columns[1]], ...` (one value per name): one
-    /// capacity check for the row, then a plain gather. Does not allocate while within the
-    /// capacity given at creation.
+    /// capacity check for the row, then a plain gather written in place, without bounds
+    /// checks. Does not allocate while within the capacity given at creation.
+    ///
+    /// # Safety
+    /// Every index in `columns` must be below `src.len()`.
     #[inline]
-    pub(crate) fn push_gathered(&mut self, t: f64, src: &[f64], columns: &[usize]) {
+    pub(crate) unsafe fn push_gathered_unchecked(
+        &mut self,
+        t: f64,
+        src: &[f64],
+        columns: &[usize],
+    ) {
         debug_assert_eq!(columns.len() + 1, self.width());
-        self.data.reserve(columns.len() + 1);
-        self.data.push(t);
-        self.data.extend(columns.iter().map(|&i| src[i]));
+        debug_assert!(columns.iter().all(|&i| i < src.len()));
+        let w = columns.len() + 1;
+        self.data.reserve(w);
+        let len = self.data.len();
+        // SAFETY: `reserve` made room for `w` more values after `len`; each of the `w`
+        // slots is written before `set_len` exposes it; the caller guarantees the `src`
+        // indices.
+        unsafe {
+            let row = self.data.as_mut_ptr().add(len);
+            row.write(t);
+            for (k, &i) in columns.iter().enumerate() {
+                row.add(1 + k).write(*src.get_unchecked(i));
+            }
+            self.data.set_len(len + w);
+        }
     }
 
     /// Writes CSV: a header `time,<names>` then one line per row; numbers in the shortest
@@ -129,8 +149,11 @@ mod tests {
     fn csv_round_trips_numbers() {
         let mut r = Recording::with_capacity(vec!["a.x".into(), "b.y".into()], 2);
         let cap = r.data.capacity();
-        r.push_gathered(0.0, &[-2.5e-9, 7.0, 1.0 / 3.0], &[2, 0]);
-        r.push_gathered(0.001, &[0.1 + 0.2, 1e20], &[1, 0]);
+        // SAFETY: every column indexes its row
+        unsafe {
+            r.push_gathered_unchecked(0.0, &[-2.5e-9, 7.0, 1.0 / 3.0], &[2, 0]);
+            r.push_gathered_unchecked(0.001, &[0.1 + 0.2, 1e20], &[1, 0]);
+        }
         assert_eq!(
             r.data.capacity(),
             cap,

@@ -21,6 +21,32 @@ pub(crate) fn all_finite(v: &[f64]) -> bool {
     acc >> 63 == 0
 }
 
+/// Checks the layout invariant of [`Simulation`] (which [`Plan::build`] establishes) for
+/// `n_units` units stepped in `order`.
+fn check_layout(n_units: usize, order: &[usize], layout: &crate::plan::Layout) -> Result<()> {
+    let n = layout.n_reads;
+    let ok = layout.reads.len() == n_units
+        && layout.inputs.len() == n_units
+        && order.iter().all(|&u| u < n_units)
+        && layout
+            .reads
+            .iter()
+            .all(|r| r.off.checked_add(r.vrs.len()).is_some_and(|end| end <= n))
+        && layout.inputs.iter().all(|i| {
+            i.vals.len() == i.vrs.len()
+                && i.src.len() == i.vrs.len()
+                && i.src.iter().all(|&s| s < n)
+        })
+        && layout.recorded.iter().all(|&c| c < n);
+    if ok {
+        Ok(())
+    } else {
+        Err(MasterError::config(
+            "internal error: the simulation's buffer layout is inconsistent",
+        ))
+    }
+}
+
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Phase {
     Configured,
@@ -29,6 +55,12 @@ enum Phase {
 }
 
 /// A system ready to run: units instantiated, parameters set, connections resolved.
+///
+/// Layout invariant (checked by [`Simulation::new`], relied on by the unchecked indexing of
+/// the Gauss-Seidel step and the recording): `units`, `reads` and `inputs` have one entry
+/// per unit, every entry of `order` is a unit index, and every index into `now` (each
+/// input's `src`, each unit's read range `off..off + vrs.len()`, each `recorded` column) lies
+/// within it; `inputs[u].vals` has the length of `inputs[u].vrs` and `src`.
 pub struct Simulation {
     desc: SystemDescription,
     units: Vec<Box<dyn Unit>>,
@@ -46,6 +78,8 @@ pub struct Simulation {
     h: f64,
     n_steps: u64,
     step: u64,
+    /// `time_of(step)`, kept with `step` (the step's start is the last step's end).
+    t_step: f64,
     /// Steps left until the next recorded row (a countdown instead of a division per step).
     until_record: u64,
     phase: Phase,
@@ -70,6 +104,7 @@ impl Simulation {
         let rows = (grid.n_steps / desc.record_every as u64) as usize + 2;
         let recording = Recording::with_capacity(desc.record.clone(), rows);
         let n_units = units.len();
+        check_layout(n_units, &order, &layout)?;
         let until_record = desc.record_every as u64;
         Ok(Simulation {
             desc,
@@ -86,6 +121,7 @@ impl Simulation {
             h: grid.h,
             n_steps: grid.n_steps,
             step: 0,
+            t_step: grid.t0 + 0.0 * grid.h,
             until_record,
             phase: Phase::Configured,
             iter: IterationStats::default(),
@@ -206,27 +242,49 @@ impl Simulation {
         self.units[u].set_reals(&vrs, &vals)
     }
 
-    /// Gauss-Seidel's part of a step for unit `u` in one call to the unit: its inputs from
-    /// the current values, its step, its reads into its slice of `now`, checked finite.
-    /// The same calls, in the same order, with the same errors as `apply_inputs` then
-    /// `step_unit`.
+    /// Gauss-Seidel's part of a step for the `k`-th unit of the order in one call to the
+    /// unit: its inputs from the current values, its step, its reads into its slice of
+    /// `now`, checked finite. The same calls, in the same order, with the same errors as
+    /// `apply_inputs` then `step_unit`. Indexes without bounds checks (the layout invariant
+    /// of [`Simulation`]; `k` must be below `order.len()`).
     #[inline]
-    fn exchange(&mut self, u: usize, t: f64, h: f64) -> Result<()> {
-        let inp = &mut self.inputs[u];
+    fn exchange(&mut self, k: usize, t: f64, h: f64) -> Result<()> {
+        debug_assert!(k < self.order.len());
+        // SAFETY: the caller's `k` indexes `order`; the layout invariant (checked by
+        // `Simulation::new`, never changed after): `u` indexes `inputs`, `reads` and
+        // `units`, every `src` index and the read range lie within `now`.
+        let u = unsafe { *self.order.get_unchecked(k) };
+        // SAFETY: as above
+        let (inp, r, unit) = unsafe {
+            (
+                self.inputs.get_unchecked_mut(u),
+                self.reads.get_unchecked(u),
+                self.units.get_unchecked_mut(u),
+            )
+        };
         for (val, &i) in inp.vals.iter_mut().zip(&inp.src) {
-            *val = self.now[i];
+            // SAFETY: as above
+            *val = unsafe { *self.now.get_unchecked(i) };
         }
-        let r = &self.reads[u];
-        let now = &mut self.now[r.off..r.off + r.vrs.len()];
-        match self.units[u].exchange(&inp.vrs, &inp.vals, t, h, &r.vrs, now) {
-            Ok(()) => {}
-            Err(ExchangeError::Set(e) | ExchangeError::Get(e)) => return Err(e),
-            Err(ExchangeError::Step(e)) => return Err(self.step_failure(u, t + h, e)),
+        // SAFETY: as above
+        let now = unsafe { self.now.get_unchecked_mut(r.off..r.off + r.vrs.len()) };
+        if let Err(e) = unit.exchange(&inp.vrs, &inp.vals, t, h, &r.vrs, now) {
+            return Err(self.exchange_failure(u, t + h, e));
         }
         if !all_finite(now) {
             return Err(self.non_finite_read(u, t + h));
         }
         Ok(())
+    }
+
+    /// The error of a failed [`Unit::exchange`] of unit `u` ending at `t_end`.
+    #[cold]
+    #[inline(never)]
+    fn exchange_failure(&mut self, u: usize, t_end: f64, e: ExchangeError) -> MasterError {
+        match e {
+            ExchangeError::Set(e) | ExchangeError::Get(e) => e,
+            ExchangeError::Step(e) => self.step_failure(u, t_end, e),
+        }
     }
 
     /// Steps unit `u` and reads its values into its slice of `now`, checked finite.
@@ -324,7 +382,11 @@ impl Simulation {
     }
 
     fn record_row(&mut self, t: f64) {
-        self.recording.push_gathered(t, &self.now, &self.recorded);
+        // SAFETY: every recorded column indexes `now` (the layout invariant)
+        unsafe {
+            self.recording
+                .push_gathered_unchecked(t, &self.now, &self.recorded)
+        };
     }
 
     /// The units whose values read in Initialization Mode (before any unit exits) are used:
@@ -397,13 +459,13 @@ impl Simulation {
                 self.desc.stop_time
             )));
         }
-        let t = self.time_of(self.step);
+        let t = self.t_step;
         let t_next = self.time_of(self.step + 1);
         let h = t_next - t;
         match self.algo {
             Algo::GaussSeidel if !self.desc.profile_units => {
                 for k in 0..self.order.len() {
-                    self.exchange(self.order[k], t, h)?;
+                    self.exchange(k, t, h)?;
                 }
             }
             Algo::GaussSeidel => {
@@ -428,6 +490,7 @@ impl Simulation {
             } => self.iterate_step(t, h, tolerance, max_iterations, hold)?,
         }
         self.step += 1;
+        self.t_step = t_next;
         self.until_record -= 1;
         if self.until_record == 0 || self.step == self.n_steps {
             if self.until_record == 0 {
