@@ -409,7 +409,7 @@ impl Simulation {
     }
 
     /// setup_experiment and the initialization protocol: all units enter initialization and
-    /// the values of those read there are read ([`Simulation::read_in_initialization`]);
+    /// those whose values are used before their exit are read there;
     /// then, in the algorithm's order, each gets its inputs from the current outputs, exits
     /// initialization and is read. Records the row at start_time.
     pub fn initialize(&mut self) -> Result<()> {
