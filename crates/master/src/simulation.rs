@@ -648,7 +648,54 @@ impl Simulation {
 
 #[cfg(test)]
 mod tests {
-    use super::all_finite;
+    use super::{all_finite, check_layout};
+    use crate::plan::{Inputs, Layout, Reads};
+
+    #[test]
+    fn check_layout_refuses_every_index_outside_the_buffers() {
+        // two units reading 2 + 1 values into a buffer of 3; unit 0 has one input (from
+        // unit 1's value), two columns are recorded
+        let good = || Layout {
+            reads: vec![
+                Reads {
+                    vrs: vec![1, 2],
+                    off: 0,
+                },
+                Reads {
+                    vrs: vec![3],
+                    off: 2,
+                },
+            ],
+            inputs: vec![
+                Inputs {
+                    vrs: vec![7],
+                    vals: vec![0.0],
+                    src: vec![2],
+                    src_unit: vec![1],
+                },
+                Inputs::default(),
+            ],
+            recorded: vec![0, 2],
+            n_reads: 3,
+        };
+        assert!(check_layout(2, &[1, 0], &good()).is_ok());
+        let bad: [&dyn Fn(&mut Layout); 6] = [
+            &|l| l.inputs[0].src[0] = 3,
+            &|l| l.reads[1].off = 3,
+            &|l| l.reads[0].off = usize::MAX,
+            &|l| l.recorded.push(3),
+            &|l| l.inputs[0].vals.clear(),
+            &|l| l.n_reads = 2,
+        ];
+        for (k, spoil) in bad.iter().enumerate() {
+            let mut l = good();
+            spoil(&mut l);
+            assert!(check_layout(2, &[1, 0], &l).is_err(), "case {k}");
+        }
+        // a unit index outside the units, or a unit without its entries
+        assert!(check_layout(2, &[2, 0], &good()).is_err());
+        assert!(check_layout(3, &[0, 1, 2], &good()).is_err());
+    }
 
     #[test]
     fn all_finite_refuses_exactly_nan_and_infinities() {
