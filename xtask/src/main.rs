@@ -1,13 +1,13 @@
 //! Project tasks run with `cargo run -p xtask -- TASK`.
 //!
-//! `build-fmus`: builds every FMU in release mode and packages it as `$TARGET/fmus/NAME.fmu`
+//! `build-fmus`: builds every FMU with the `fmu` profile (release with fat LTO) and packages it as `$TARGET/fmus/NAME.fmu`
 //! (`$TARGET` is `$CARGO_TARGET_DIR` or `./target`). For each `fmus/NAME/` whose
 //! `modelDescription/NAME.xml` exists, the zip holds
 //!
 //! - `modelDescription.xml`: `modelDescription/NAME.xml` with its `generationDateAndTime`
 //!   added, a reproducible date (`SOURCE_DATE_EPOCH`, else the source commit time, else
 //!   1980-01-01T00:00:00Z; see [`stamp`]) that also dates every zip entry;
-//! - `binaries/linux64/ID.so` from `$TARGET/release/libID.so`, ID the CoSimulation
+//! - `binaries/linux64/ID.so` from `$TARGET/fmu/libID.so`, ID the CoSimulation
 //!   `modelIdentifier` (the cdylib's `[lib]` name, e.g. `controller_pd` for `controller-pd`);
 //! - `documentation/index.html`, generated from that modelDescription ([`doc`]): every
 //!   variable with its unit, description, start and range;
@@ -65,13 +65,15 @@ fn build_fmus() -> Result<(), String> {
     }
     let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
     let mut cmd = Command::new(cargo);
-    cmd.current_dir(&root).args(["build", "--release"]);
+    cmd.current_dir(&root)
+        .args(["build", "--profile", package::PROFILE]);
     for f in &fmus {
         cmd.args(["-p", &f.package]);
     }
     let names: Vec<&str> = fmus.iter().map(|f| f.package.as_str()).collect();
     println!(
-        "build-fmus: cargo build --release -p {}",
+        "build-fmus: cargo build --profile {} -p {}",
+        package::PROFILE,
         names.join(" -p ")
     );
     let _ = std::io::stdout().flush();

@@ -7,6 +7,10 @@ use std::path::{Path, PathBuf};
 use zip::write::SimpleFileOptions;
 use zip::{CompressionMethod, ZipWriter};
 
+/// The cargo profile the FMUs are built with (Cargo.toml's `[profile.fmu]`: release with fat
+/// LTO); their shared objects are in `$TARGET/fmu/`.
+pub const PROFILE: &str = "fmu";
+
 /// One FMU to package: `fmus/NAME/` with its cargo package name.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct FmuCrate {
@@ -135,7 +139,7 @@ pub fn package(
     let xml =
         std::fs::read_to_string(&md).map_err(|e| format!("cannot read {}: {e}", md.display()))?;
     let id = model_identifier(&xml, &md)?;
-    let so = target.join("release").join(format!("lib{id}.so"));
+    let so = target.join(PROFILE).join(format!("lib{id}.so"));
     if !so.is_file() {
         return Err(format!(
             "{} was not built (is the [lib] name of fmus/{} '{id}'?)",
@@ -259,10 +263,14 @@ mod tests {
         let r = root.path();
         std::fs::create_dir_all(r.join("modelDescription")).unwrap();
         std::fs::create_dir_all(r.join("fmus/demo/resources/sub")).unwrap();
-        std::fs::create_dir_all(r.join("target/release")).unwrap();
+        std::fs::create_dir_all(r.join("target").join(PROFILE)).unwrap();
         let xml = r#"<fmiModelDescription fmiVersion="2.0" modelName="demo" generationTool="t"><CoSimulation modelIdentifier="demo_id"/><ModelVariables><ScalarVariable name="v" valueReference="1" causality="output"><Real unit="m"/></ScalarVariable></ModelVariables></fmiModelDescription>"#;
         std::fs::write(r.join("modelDescription/demo.xml"), xml).unwrap();
-        std::fs::write(r.join("target/release/libdemo_id.so"), b"\x7fELF binary").unwrap();
+        std::fs::write(
+            r.join("target").join(PROFILE).join("libdemo_id.so"),
+            b"\x7fELF binary",
+        )
+        .unwrap();
         std::fs::write(r.join("fmus/demo/resources/b.json"), b"{}").unwrap();
         std::fs::write(r.join("fmus/demo/resources/sub/a.txt"), b"text").unwrap();
         let out = r.join("target/fmus");
@@ -326,7 +334,7 @@ mod tests {
         assert!(e.contains("is generated"), "{e}");
         std::fs::remove_dir_all(r.join("fmus/demo/documentation")).unwrap();
         // a missing binary names the expected library
-        std::fs::remove_file(r.join("target/release/libdemo_id.so")).unwrap();
+        std::fs::remove_file(r.join("target").join(PROFILE).join("libdemo_id.so")).unwrap();
         let e = package(r, &r.join("target"), &out, &f, &stamp()).unwrap_err();
         assert!(e.contains("libdemo_id.so was not built"), "{e}");
     }
