@@ -5,7 +5,7 @@
 //! the shipped model's muscles (`activation_<name>`, `force_<name>`); a replacement model file
 //! must define the same muscles (in any order).
 
-use crate::fast_io::{real_run, RealRun};
+use crate::fast_io::{real_run, RealRun, RunInputs};
 use fmi_export::vars::{all_finite, each_finite, lane_sum};
 use fmi_export::{
     Causality, InstantiateContext, Model, ModelInfo, ModelResult, VarType, Variability, Variable,
@@ -929,23 +929,6 @@ impl ArmFmu {
         }
         Ok(())
     }
-
-    /// [`Model::set_inputs`] from the `k`-th value on, through the block's table, with the
-    /// hook after every value (out of line: the inputs' run serves the master's sets).
-    #[inline(never)]
-    fn set_inputs_from(&mut self, vrs: &[u32], values: &[f64], mut k: usize) -> usize {
-        let Some(table) = fmi_export::vars::real_table_of(&self.vars) else {
-            return k;
-        };
-        for (&vr, &value) in vrs.iter().zip(values).skip(k) {
-            if !table.set_input(&mut self.vars, vr, value) {
-                return k;
-            }
-            self.after_set();
-            k += 1;
-        }
-        k
-    }
 }
 
 /// The output with value reference `vr` of arm `a` whose muscles map onto the FMU's by
@@ -1114,35 +1097,10 @@ impl Model for ArmFmu {
     // inlined into the FMI entry point that calls it (one call a step)
     #[inline]
     fn set_inputs(&mut self, vrs: &[u32], values: &[f64]) -> usize {
-        // Outside Initialization Mode a set of an input has no hook: plain stores.
-        if !self.in_init {
-            let k = INPUT_RUN.set(&mut self.vars, vrs, values);
-            if k == vrs.len().min(values.len()) {
-                return k;
-            }
-            return self.set_inputs_from(vrs, values, k);
-        }
-        self.set_inputs_from(vrs, values, 0)
+        self.run_set_inputs(vrs, values)
     }
     fn set_reals(&mut self, vrs: &[u32], values: &[f64]) -> ModelResult<()> {
-        // The inputs' run first outside Initialization Mode (no hook there); then Real
-        // inputs by a plain store through the flat table, anything else as set_real does,
-        // with the hook after every accepted value, as set_real runs it.
-        let mut k = 0;
-        if !self.in_init {
-            k = INPUT_RUN.set(&mut self.vars, vrs, values);
-            if k == vrs.len().min(values.len()) {
-                return Ok(());
-            }
-        }
-        let table = fmi_export::vars::real_table_of(&self.vars);
-        for (&vr, &value) in vrs.iter().zip(values).skip(k) {
-            if !table.is_some_and(|t| t.set_input(&mut self.vars, vr, value)) {
-                fmi_export::vars::put_real_slow(&mut self.vars, vr, value)?;
-            }
-            self.after_set();
-        }
-        Ok(())
+        self.run_set_reals(vrs, values)
     }
     fn get_integer(&self, vr: u32) -> ModelResult<i32> {
         fmi_export::Access::integer(&self.vars, vr)
@@ -1175,6 +1133,26 @@ impl Model for ArmFmu {
             return Some(self.live_outputs_finite());
         }
         fmi_export::VariableBlock::outputs_finite(&self.vars)
+    }
+}
+
+impl RunInputs for ArmFmu {
+    type Vars = ArmVars;
+    #[inline(always)]
+    fn store_run(&mut self, vrs: &[u32], values: &[f64]) -> usize {
+        INPUT_RUN.set(&mut self.vars, vrs, values)
+    }
+    #[inline(always)]
+    fn vars_mut(&mut self) -> &mut ArmVars {
+        &mut self.vars
+    }
+    #[inline(always)]
+    fn in_init(&self) -> bool {
+        self.in_init
+    }
+    #[inline(always)]
+    fn input_set_hook(&mut self) {
+        self.after_set();
     }
 }
 

@@ -10,6 +10,76 @@
 
 use std::marker::PhantomData;
 
+/// An adapter whose master-set Real inputs are one [`RealRun`] of its variable block, with a
+/// hook after every accepted set (what Initialization Mode needs). Its
+/// [`fmi_export::Model::set_inputs`] and [`fmi_export::Model::set_reals`] are
+/// [`RunInputs::run_set_inputs`] and [`RunInputs::run_set_reals`].
+pub(crate) trait RunInputs {
+    type Vars: fmi_export::vars::VariableBlock + 'static;
+    /// Stores the leading values of `vrs` that are in the inputs' run ([`RealRun::set`]).
+    fn store_run(&mut self, vrs: &[u32], values: &[f64]) -> usize;
+    fn vars_mut(&mut self) -> &mut Self::Vars;
+    /// In Initialization Mode every set goes through [`RunInputs::input_set_hook`].
+    fn in_init(&self) -> bool;
+    /// Called after every accepted set, in any mode.
+    fn input_set_hook(&mut self);
+
+    /// [`fmi_export::Model::set_inputs`]: outside Initialization Mode a set of an input has
+    /// no hook, so the run's plain stores serve; then the general path.
+    #[inline]
+    fn run_set_inputs(&mut self, vrs: &[u32], values: &[f64]) -> usize {
+        if !self.in_init() {
+            let k = self.store_run(vrs, values);
+            if k == vrs.len().min(values.len()) {
+                return k;
+            }
+            return self.set_inputs_from(vrs, values, k);
+        }
+        self.set_inputs_from(vrs, values, 0)
+    }
+
+    /// [`fmi_export::Model::set_reals`]: the inputs' run first outside Initialization Mode
+    /// (no hook there); then Real inputs by a plain store through the flat table, anything
+    /// else as `set_real` does, with the hook after every accepted value, as `set_real` runs
+    /// it.
+    fn run_set_reals(&mut self, vrs: &[u32], values: &[f64]) -> fmi_export::ModelResult<()> {
+        let mut k = 0;
+        if !self.in_init() {
+            k = self.store_run(vrs, values);
+            if k == vrs.len().min(values.len()) {
+                return Ok(());
+            }
+        }
+        let table = fmi_export::vars::real_table_of(self.vars_mut());
+        for (&vr, &value) in vrs.iter().zip(values).skip(k) {
+            let vars = self.vars_mut();
+            if !table.is_some_and(|t| t.set_input(vars, vr, value)) {
+                fmi_export::vars::put_real_slow(vars, vr, value)?;
+            }
+            self.input_set_hook();
+        }
+        Ok(())
+    }
+
+    /// [`fmi_export::Model::set_inputs`] from the `k`-th value on, through the block's
+    /// table, with the hook after every value (out of line: the run serves the master's
+    /// sets).
+    #[inline(never)]
+    fn set_inputs_from(&mut self, vrs: &[u32], values: &[f64], mut k: usize) -> usize {
+        let Some(table) = fmi_export::vars::real_table_of(self.vars_mut()) else {
+            return k;
+        };
+        for (&vr, &value) in vrs.iter().zip(values).skip(k) {
+            if !table.set_input(self.vars_mut(), vr, value) {
+                return k;
+            }
+            self.input_set_hook();
+            k += 1;
+        }
+        k
+    }
+}
+
 /// `N` `f64` fields of a block `B` at the value references `first..first + N`: their byte
 /// offsets in `B`.
 pub(crate) struct RealRun<B, const N: usize> {

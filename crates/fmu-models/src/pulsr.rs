@@ -15,7 +15,7 @@
 //! [`PulsrSystem::step`]: the hand inputs are the hand at the end of the step (the arm stepped
 //! first) and `force_hand_*` afterwards is the mean strap force on the hand over the step.
 
-use crate::fast_io::{real_run, RealRun};
+use crate::fast_io::{real_run, RealRun, RunInputs};
 use crate::params::{
     AanParams, AdmittanceParams, EstimatorParams, FesParams, ImpedanceLoadParams, ModelScaleParams,
     PathEllipseParams, PdParams, ReferenceInputs, RobotModelParams, TunnelParams,
@@ -609,24 +609,7 @@ fn get_reals_from(vars: &PulsrVars, vrs: &[u32], out: &mut [f64], k: usize) -> M
     fmi_export::vars::get_reals(vars, &vrs[k..], &mut out[k..])
 }
 
-impl PulsrFmu {
-    /// [`Model::set_inputs`] from the `k`-th value on, through the block's table, with the
-    /// hook after every value (out of line: the run serves the master's sets).
-    #[inline(never)]
-    fn set_inputs_from(&mut self, vrs: &[u32], values: &[f64], mut k: usize) -> usize {
-        let Some(table) = fmi_export::vars::real_table_of(&self.vars) else {
-            return k;
-        };
-        for (&vr, &value) in vrs.iter().zip(values).skip(k) {
-            if !table.set_input(&mut self.vars, vr, value) {
-                return k;
-            }
-            self.after_set();
-            k += 1;
-        }
-        k
-    }
-}
+impl PulsrFmu {}
 
 fn mode_error(m: i32) -> String {
     fmi_export::vars::check_choice("controller_mode", m, CONTROLLER_MODES)
@@ -732,36 +715,32 @@ impl Model for PulsrFmu {
         }
         get_reals_from(&self.vars, vrs, out, k)
     }
+    #[inline]
     fn set_inputs(&mut self, vrs: &[u32], values: &[f64]) -> usize {
-        // Outside Initialization Mode a set of an input has no hook: plain stores.
-        if !self.in_init {
-            let k = INPUT_RUN.set(&mut self.vars, vrs, values);
-            if k == vrs.len().min(values.len()) {
-                return k;
-            }
-            return self.set_inputs_from(vrs, values, k);
-        }
-        self.set_inputs_from(vrs, values, 0)
+        self.run_set_inputs(vrs, values)
     }
     fn set_reals(&mut self, vrs: &[u32], values: &[f64]) -> ModelResult<()> {
-        // The inputs' run first outside Initialization Mode (no hook there); then Real
-        // inputs by a plain store through the flat table, anything else as set_real does,
-        // with the hook after every accepted value, as set_real runs it.
-        let mut k = 0;
-        if !self.in_init {
-            k = INPUT_RUN.set(&mut self.vars, vrs, values);
-            if k == vrs.len().min(values.len()) {
-                return Ok(());
-            }
-        }
-        let table = fmi_export::vars::real_table_of(&self.vars);
-        for (&vr, &value) in vrs.iter().zip(values).skip(k) {
-            if !table.is_some_and(|t| t.set_input(&mut self.vars, vr, value)) {
-                fmi_export::vars::put_real_slow(&mut self.vars, vr, value)?;
-            }
-            self.after_set();
-        }
-        Ok(())
+        self.run_set_reals(vrs, values)
+    }
+}
+
+impl RunInputs for PulsrFmu {
+    type Vars = PulsrVars;
+    #[inline(always)]
+    fn store_run(&mut self, vrs: &[u32], values: &[f64]) -> usize {
+        INPUT_RUN.set(&mut self.vars, vrs, values)
+    }
+    #[inline(always)]
+    fn vars_mut(&mut self) -> &mut PulsrVars {
+        &mut self.vars
+    }
+    #[inline(always)]
+    fn in_init(&self) -> bool {
+        self.in_init
+    }
+    #[inline(always)]
+    fn input_set_hook(&mut self) {
+        self.after_set();
     }
 }
 
